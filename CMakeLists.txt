@@ -108,6 +108,7 @@ add_executable(wirewave_tests
   tests/physics/test_stiffness_model.cpp
   tests/physics/test_fe.cpp
   tests/physics/test_string_modal.cpp
+  tests/physics/test_wire_field.cpp
   tests/cli/test_cli.cpp
 )
 target_include_directories(wirewave_tests PRIVATE src)

@@ -1,6 +1,7 @@
 #pragma once
 // Figures as data: series, axes, labels with units, apart from the Cairo back-end that draws
 // them (src/plot/cairo_render.cpp). One style for every figure.
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -23,12 +24,22 @@ struct Axis {
   double lo = 0.0, hi = 1.0;
 };
 
-/// A whole figure: one x axis shared by a left and an optional right y axis.
+/// One row of a range chart: a value against its acceptance band.
+struct Band {
+  std::string label, unit;
+  double lo = 0, hi = 1;  ///< the band, inclusive
+  double value = 0;
+  bool pass() const { return value >= lo && value <= hi; }
+};
+
+/// A whole figure: one x axis shared by a left and an optional right y axis; or, when `bands`
+/// is not empty, a range chart (one row per band, each on its own scale around its band).
 struct Figure {
   std::string title;
   Axis x, y_left, y_right;
   std::vector<Series> series;
   std::vector<double> marks_x;  ///< dashed vertical lines at these x (e.g. the evaluation window)
+  std::vector<Band> bands;      ///< range chart rows (then series and axes are unused)
   int width_px = 900;
   int height_px = 500;
   /// Whether any series uses the right axis.
@@ -57,13 +68,31 @@ struct FrameLayout {
 };
 FrameLayout layout_figure(const Figure& f);
 
+/// Where a range chart row lands: its band spans the middle half of the plot width, so a value
+/// up to half a band outside still shows; `row_y` is the row's centre line in pixels.
+struct BandLayout {
+  double left = 0, right = 0, top = 0, row_height = 0;
+  double px(const Band& b, double v) const {
+    if (!(b.hi > b.lo))  // a band of one value: it sits in the middle, one unit is a quarter width
+      return left + std::clamp(0.5 + 0.25 * (v - b.lo), 0.0, 1.0) * (right - left);
+    const double u = (v - b.lo) / (b.hi - b.lo);  // 0 at lo, 1 at hi
+    return left + (0.25 + 0.5 * std::clamp(u, -0.5, 1.5)) * (right - left);
+  }
+  double row_y(std::size_t row) const { return top + (static_cast<double>(row) + 0.5) * row_height; }
+};
+BandLayout layout_bands(const Figure& f);
+
 /// The colour-blind-safe palette (Okabe-Ito) as 0xRRGGBB, in order of use.
 const std::vector<unsigned>& figure_palette();
+
+/// Where a report shows a figure.
+enum class FigureGroup { Paper, Engineering, Catenary };
 
 /// A figure with the file name it is written under (without extension).
 struct NamedFigure {
   std::string name;
   Figure figure;
+  FigureGroup group = FigureGroup::Engineering;
 };
 
 /// Draw a figure to a PNG or an SVG file; throws std::runtime_error if it cannot write.

@@ -12,6 +12,13 @@ struct PantographTrace {
   std::vector<double> wire_uplift_m;        ///< contact-wire uplift at the contact point [m]
 };
 
+/// The wires at one instant: uplift from static equilibrium at every station of `field_x_m`.
+struct WireSnapshot {
+  double time_s = 0.0;
+  std::vector<double> contact_m;    ///< contact-wire uplift [m]
+  std::vector<double> messenger_m;  ///< messenger uplift [m] (empty where the model has none)
+};
+
 /// A whole run.
 struct Recording {
   std::vector<double> time_s;                         ///< sample times, k * sample interval [s]
@@ -20,6 +27,8 @@ struct Recording {
   std::vector<std::vector<double>> support_uplift_m;  ///< [support][sample] contact-wire uplift [m]
   std::vector<int> slack_droppers;                    ///< fe: number of slack droppers at each sample
   double min_dropper_force_N = 0.0;                   ///< fe: least dropper force over the run (never < 0) [N]
+  std::vector<double> field_x_m;                      ///< stations of the wire snapshots [m]
+  std::vector<WireSnapshot> fields;                   ///< at the steps the run was asked for
   long steps = 0;                                     ///< integration steps taken
   double wall_time_s = 0.0;                           ///< time spent stepping [s]
 };

@@ -1,6 +1,7 @@
 #pragma once
 // The time loop: step the Model from start_m to end_m and record.
 #include <functional>
+#include <vector>
 
 #include "wirewave/model.h"
 #include "wirewave/recording.h"
@@ -10,7 +11,11 @@ namespace wirewave {
 /// Called now and then with the share of the run done (0..1).
 using ProgressFn = std::function<void(double)>;
 
-/// Run the Model's catenary model; throws RunError if the run diverges.
-Recording simulate(const Model& model, const ProgressFn& progress = {});
+/// Run the Model's catenary model; throws RunError if the run diverges. The wire field is kept
+/// at each of `field_steps` (step indices k, time k dt; sorted, within 0..steps).
+Recording simulate(const Model& model, const ProgressFn& progress = {}, const std::vector<long>& field_steps = {});
+
+/// Steps at which the leading pantograph is nearest to each of `positions_m`.
+std::vector<long> steps_at_positions(const Model& model, const std::vector<double>& positions_m);
 
 }  // namespace wirewave

@@ -1,6 +1,7 @@
 #pragma once
 // EN 50318:2002 validation: the reference case's acceptance ranges and the check of a run's
 // statistics against them.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,9 @@ struct ValidationCase {
 
 /// The EN 50318:2002 reference case at 250 and 300 km/h (ranges [P], reference/data.md section 1).
 std::vector<ValidationCase> en50318_2002_cases();
+
+/// The validation case a scene is (its file name and speed match one), if any.
+std::optional<ValidationCase> validation_case_of(const SceneDesc& scene);
 
 /// A statistic of a pantograph's metrics in a range's unit (mm for the support uplift).
 double statistic_value(const PantographMetrics& p, const std::string& statistic);

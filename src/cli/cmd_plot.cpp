@@ -17,7 +17,7 @@ struct PlotArgs : SceneArgs {
 
 int plot(const PlotArgs& args) {
   const CompletedRun run = run_scene(args, "simulate");
-  const auto figures = standard_figures(run.model, run.rec, run.filtered);
+  const auto figures = standard_figures(run.model, run.rec, run.filtered, compute_metrics(run.model, run.rec, run.filtered));
   write_dir_atomically(args.out_dir, [&](const std::string& dir) {
     for (const auto& nf : figures) {
       write_figure_png(nf.figure, dir + "/" + nf.name + ".png");

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "wirewave/error.h"
+#include "wirewave/plots.h"
 #include "wirewave/simulate.h"
 
 namespace wirewave::cli {
@@ -36,7 +37,7 @@ CompletedRun run_scene(const SceneArgs& args, const std::string& label) {
   r.model = build_model(r.scene);
   {
     Progress bar(args.quiet, label);  // ends its line before anything else is printed
-    r.rec = simulate(r.model, [&](double f) { bar(f); });
+    r.rec = simulate(r.model, [&](double f) { bar(f); }, steps_at_positions(r.model, wire_shape_positions(r.model)));
   }
   r.filtered = filtered_forces(r.model, r.rec);
   return r;

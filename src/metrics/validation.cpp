@@ -28,6 +28,13 @@ std::vector<ValidationCase> en50318_2002_cases() {
   };
 }
 
+std::optional<ValidationCase> validation_case_of(const SceneDesc& scene) {
+  const std::string file = scene.source_path.substr(scene.source_path.find_last_of('/') + 1);
+  for (const auto& c : en50318_2002_cases())
+    if (c.scene_file == file && c.speed_kmh == scene.run.speed_kmh) return c;
+  return std::nullopt;
+}
+
 double statistic_value(const PantographMetrics& p, const std::string& s) {
   if (s == "mean_force_N") return p.mean_force_N;
   if (s == "std_force_N") return p.std_force_N;

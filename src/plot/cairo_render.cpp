@@ -34,21 +34,80 @@ void text(cairo_t* cr, const std::string& s, double x, double y, double ax, doub
   cairo_restore(cr);
 }
 
-void draw(const Figure& f, cairo_t* cr) {
-  const FrameLayout l = layout_figure(f);
-  const double font = std::max(11.0, f.height_px / 36.0);
-  const auto& palette = figure_palette();
+std::string value_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+// white background, the font, and the title centred over [left, right]
+void begin_figure(const Figure& f, cairo_t* cr, double font, double left, double right) {
   cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, font);
-  // background and title
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
   if (!f.title.empty()) {
     cairo_set_font_size(cr, font * 1.15);
-    text(cr, f.title, (l.left + l.right) / 2, font * 0.8, 0.5, 0.0);
+    text(cr, f.title, (left + right) / 2, font * 0.8, 0.5, 0.0);
     cairo_set_font_size(cr, font);
   }
+}
+
+// a range chart: per row the label, the acceptance band as a green box with its bounds, the
+// value as a dot (green inside, vermillion outside; an arrow at the edge when far outside)
+void draw_range_chart(const Figure& f, cairo_t* cr) {
+  const BandLayout l = layout_bands(f);
+  const double font = std::max(11.0, f.height_px / 36.0);
+  begin_figure(f, cr, font, 0, f.width_px);
+  const double box = std::min(l.row_height * 0.45, 2.0 * font);
+  for (std::size_t r = 0; r < f.bands.size(); ++r) {
+    const Band& b = f.bands[r];
+    const double y = l.row_y(r), x0 = l.px(b, b.lo), x1 = l.px(b, b.hi);
+    // the row's scale line and the band
+    cairo_set_source_rgb(cr, 0.8, 0.8, 0.8);
+    cairo_set_line_width(cr, 1.0);
+    cairo_move_to(cr, l.left, std::round(y) + 0.5);
+    cairo_line_to(cr, l.right, std::round(y) + 0.5);
+    cairo_stroke(cr);
+    cairo_set_source_rgba(cr, 0.0, 0.62, 0.45, 0.25);
+    cairo_rectangle(cr, x0, y - box / 2, x1 - x0, box);
+    cairo_fill(cr);
+    set_rgb(cr, 0x009E73);
+    cairo_rectangle(cr, x0, y - box / 2, x1 - x0, box);
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0.25, 0.25, 0.25);
+    cairo_set_font_size(cr, font * 0.85);
+    text(cr, value_text(b.lo), x0, y + box / 2 + 0.25 * font, 0.5, 0.0);
+    text(cr, value_text(b.hi), x1, y + box / 2 + 0.25 * font, 0.5, 0.0);
+    cairo_set_font_size(cr, font);
+    // the value
+    const double u = (b.value - b.lo) / (b.hi - b.lo), px = l.px(b, b.value);
+    set_rgb(cr, b.pass() ? 0x009E73 : 0xD55E00);
+    if (u < -0.5 || u > 1.5) {
+      const double dir = u < 0 ? -1.0 : 1.0;
+      cairo_move_to(cr, px + dir * 0.6 * font, y);
+      cairo_line_to(cr, px - dir * 0.3 * font, y - 0.5 * font);
+      cairo_line_to(cr, px - dir * 0.3 * font, y + 0.5 * font);
+      cairo_close_path(cr);
+    } else {
+      cairo_arc(cr, px, y, font * 0.45, 0, 2 * M_PI);
+    }
+    cairo_fill(cr);
+    // label left, value and verdict right
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    text(cr, b.label, l.left - 0.8 * font, y, 1.0, 0.5);
+    text(cr, value_text(b.value) + " " + b.unit + (b.pass() ? "  in range" : "  OUT of range"), l.right + 0.8 * font, y,
+         0.0, 0.5);
+  }
+}
+
+void draw(const Figure& f, cairo_t* cr) {
+  if (!f.bands.empty()) return draw_range_chart(f, cr);
+  const FrameLayout l = layout_figure(f);
+  const double font = std::max(11.0, f.height_px / 36.0);
+  const auto& palette = figure_palette();
+  begin_figure(f, cr, font, l.left, l.right);
   // grid and tick labels
   cairo_set_line_width(cr, 1.0);
   for (double v : l.x.values) {

@@ -81,4 +81,14 @@ FrameLayout layout_figure(const Figure& f) {
   return l;
 }
 
+BandLayout layout_bands(const Figure& f) {
+  BandLayout l;
+  const double font = std::max(11.0, f.height_px / 36.0);
+  l.left = 0.36 * f.width_px;  // room for the row labels
+  l.right = f.width_px - 0.22 * f.width_px;  // room for value and band text
+  l.top = (f.title.empty() ? 1.0 : 3.0) * font;
+  l.row_height = (f.height_px - l.top - 2.6 * font) / static_cast<double>(std::max<std::size_t>(1, f.bands.size()));
+  return l;
+}
+
 }  // namespace wirewave

@@ -1,13 +1,20 @@
 // The standard figures of a run: data from the Recording and the Model's static elasticity only.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "wirewave/plots.h"
+#include "wirewave/validation.h"
 
 namespace wirewave {
 
+std::vector<double> wire_shape_positions(const Model& m) {
+  const double w0 = m.scene.analysis.window_start_m, w1 = m.scene.analysis.window_end_m;
+  return {w0, w0 + (w1 - w0) / 3, w0 + 2 * (w1 - w0) / 3, w1};
+}
+
 std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
-                                          const std::vector<std::vector<double>>& filtered) {
+                                          const std::vector<std::vector<double>>& filtered, const Metrics& mt) {
   std::vector<NamedFigure> out;
   const double w0 = m.scene.analysis.window_start_m, w1 = m.scene.analysis.window_end_m;
   // the end spans run into the anchors, whose spikes would set the scale: lines of four spans
@@ -40,7 +47,7 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
       c.right_axis = true;
       f.series = {d, c};
       f.marks_x = {w0, w1};
-      out.push_back({"p" + std::to_string(i) + "_displacement_force", f});
+      out.push_back({"p" + std::to_string(i) + "_displacement_force", f, FigureGroup::Paper});
     }
     // the paper's Fig. 5-6: the contact wire's uplift under the passing pantograph
     {
@@ -53,7 +60,7 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
       cropped(tr.position_m, tr.wire_uplift_m, u);
       f.series = {u};
       f.marks_x = {w0, w1};
-      out.push_back({"p" + std::to_string(i) + "_wire_uplift", f});
+      out.push_back({"p" + std::to_string(i) + "_wire_uplift", f, FigureGroup::Paper});
     }
     // engineering: raw and 20 Hz-filtered force inside and around the window
     {
@@ -81,11 +88,7 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
     for (std::size_t k = 0; k < tr.position_m.size(); ++k)
       if (tr.position_m[k] >= w0 && tr.position_m[k] <= w1) f_win.push_back(filtered[i][k]);
     if (f_win.size() < 8) continue;
-    double mean = 0, var = 0;
-    for (double v : f_win) mean += v;
-    mean /= static_cast<double>(f_win.size());
-    for (double v : f_win) var += (v - mean) * (v - mean);
-    const double sd = std::sqrt(var / static_cast<double>(f_win.size()));
+    const double mean = mt.pantographs[i].mean_force_N, sd = mt.pantographs[i].std_force_N;
     {
       Figure f;
       f.title = "Contact force histogram of " + m.pantographs[i].name + " (Fm and Fm +/- 3 sd marked)";
@@ -136,6 +139,37 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
       out.push_back({"p" + std::to_string(i) + "_force_spectrum", f});
     }
   }
+  // the paper's Fig. 5-6, along the line: the contact wire's shape at the recorded instants
+  if (!rec.fields.empty()) {
+    Figure f;
+    f.title = "Contact-wire shape along the line at " + std::to_string(rec.fields.size()) + " instants";
+    f.x.label = "position along the line [m]";
+    f.y_left.label = "contact-wire uplift [mm]";
+    const double lead0 = m.scene.run.start_m, v = m.scene.run.speed_m_s();
+    for (std::size_t j = 0; j < rec.fields.size(); ++j) {
+      Series w;
+      char label[96];
+      std::snprintf(label, sizeof label, "t = %.2f s, leading head at %.0f m", rec.fields[j].time_s,
+                    lead0 + v * rec.fields[j].time_s);
+      w.label = label;
+      std::vector<double> mm;
+      for (double u : rec.fields[j].contact_m) mm.push_back(1000.0 * u);
+      cropped(rec.field_x_m, mm, w);
+      f.series.push_back(w);
+    }
+    f.marks_x = {w0, w1};
+    out.push_back({"wire_shapes", f, FigureGroup::Paper});
+  }
+  // engineering: the EN 50318 acceptance ranges, when the scene is a validation case
+  if (const auto vc = validation_case_of(m.scene); vc && !mt.pantographs.empty()) {
+    Figure f;
+    f.title = "EN 50318:2002 acceptance ranges at " + std::to_string(static_cast<int>(vc->speed_kmh)) +
+              " km/h (leading pantograph)";
+    for (const auto& c : check_case(*vc, mt.pantographs[0]))
+      f.bands.push_back({c.range.label, c.range.unit, c.range.lo, c.range.hi, c.value});
+    f.height_px = 60 + 52 * static_cast<int>(f.bands.size());
+    out.push_back({"en50318_ranges", f});
+  }
   // engineering: uplift at each steady arm in the window
   if (!rec.support_x_m.empty()) {
     Figure f;
@@ -166,7 +200,7 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
         e.y.push_back(1000.0 * m.statics->elasticity()[k]);
       }
     f.series = {e};
-    out.push_back({"elasticity", f});
+    out.push_back({"elasticity", f, FigureGroup::Catenary});
   }
   return out;
 }

@@ -93,7 +93,7 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
                           const std::vector<std::vector<double>>& filtered, const Metrics& mt) {
   ReportTiming timing;
   const auto t0 = std::chrono::steady_clock::now();
-  const auto figures = standard_figures(m, rec, filtered);
+  const auto figures = standard_figures(m, rec, filtered, mt);
   const SceneDesc& s = m.scene;
   const auto checks = quality_checks(m, mt);
   bool all_pass = true;
@@ -131,13 +131,10 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
   // the paper's figures, then the engineering ones
   o << "<section id=\"paper-figures\"><h2>The paper's figures</h2>\n";
   for (const auto& f : figures)
-    if (f.name.find("displacement_force") != std::string::npos || f.name.find("wire_uplift") != std::string::npos)
-      figure_html(o, f);
+    if (f.group == FigureGroup::Paper) figure_html(o, f);
   o << "</section>\n<section id=\"engineering-figures\"><h2>Engineering figures</h2>\n";
   for (const auto& f : figures)
-    if (f.name.find("displacement_force") == std::string::npos && f.name.find("wire_uplift") == std::string::npos &&
-        f.name != "elasticity")
-      figure_html(o, f);
+    if (f.group == FigureGroup::Engineering) figure_html(o, f);
   o << "</section>\n";
   // the catenary
   const WaveFacts& w = m.waves;
@@ -154,7 +151,7 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
     << " mm/N</td></tr><tr><th>elasticity uniformity</th><td class=\"n\">" << num(mt.elasticity.uniformity, 3)
     << "</td></tr></table>\n";
   for (const auto& f : figures)
-    if (f.name == "elasticity") figure_html(o, f);
+    if (f.group == FigureGroup::Catenary) figure_html(o, f);
   if (m.fe) {
     o << "<table><tr><th>span</th><th>position [m]</th><th>length [m]</th><th>static tension [N]</th></tr>\n";
     for (const auto& d : m.fe->droppers())

@@ -237,7 +237,7 @@ class CoupledSolve {
 };
 
 template <int B>
-Recording run_fe(const Model& m, const ProgressFn& progress) {
+Recording run_fe(const Model& m, const ProgressFn& progress, const std::vector<long>& field_steps) {
   using Matrix = BlockTridiag<B>;
   using Cache = ColumnCache<Matrix>;
   const SceneDesc& s = m.scene;
@@ -351,11 +351,23 @@ Recording run_fe(const Model& m, const ProgressFn& progress) {
     }
   };
 
+  // the wire field: contact-wire and messenger displacement unknowns at every station
+  rec.field_x_m = fe.mesh().x_m;
+  auto snapshot = [&](long k) {
+    WireSnapshot w;
+    w.time_s = dt * k;
+    for (std::size_t st = 0; st < rec.field_x_m.size(); ++st) {
+      w.contact_m.push_back(u[st * static_cast<std::size_t>(B) + CW_W]);
+      w.messenger_m.push_back(u[st * static_cast<std::size_t>(B) + MW_W]);
+    }
+    rec.fields.push_back(std::move(w));
+  };
+
   // time loop
   Cache cache(cat.effective(), 96);
   CoupledSolve<Cache> coupled(fe, s.contact_stiffness_N_m, B);
   run_time_loop(
-      m, progress, rec,
+      m, progress, rec, field_steps,
       [&](long k) {
         // right-hand side of the catenary's step, with the constant forces at t_{k+1}
         cat.rhs(r);
@@ -382,15 +394,15 @@ Recording run_fe(const Model& m, const ProgressFn& progress) {
                     !std::all_of(u.begin(), u.end(), [](double x) { return std::isfinite(x) && std::abs(x) < 10.0; })))
           throw diverged("fe", dt * (k + 1), "a displacement over 10 m or not a number", "reduce run.time_step_s");
       },
-      record);
+      record, snapshot);
   if (std::getenv("WIREWAVE_DEBUG")) std::fprintf(stderr, "column solves %ld, n %d\n", cache.solves(), n);
   return rec;
 }
 
 }  // namespace
 
-Recording simulate_fe(const Model& m, const ProgressFn& progress) {
-  return m.fe->block() == 6 ? run_fe<6>(m, progress) : run_fe<4>(m, progress);
+Recording simulate_fe(const Model& m, const ProgressFn& progress, const std::vector<long>& field_steps) {
+  return m.fe->block() == 6 ? run_fe<6>(m, progress, field_steps) : run_fe<4>(m, progress, field_steps);
 }
 
 }  // namespace wirewave

@@ -26,7 +26,7 @@ double interpolate(const std::vector<double>& xs, const std::vector<double>& ys,
 }
 }  // namespace
 
-Recording simulate_stiffness(const Model& m, const ProgressFn& progress) {
+Recording simulate_stiffness(const Model& m, const ProgressFn& progress, const std::vector<long>& field_steps) {
   const SceneDesc& s = m.scene;
   const StaticCatenary& st = *m.statics;
   const double v = s.run.speed_m_s(), dt = m.time_step_s;
@@ -95,8 +95,26 @@ Recording simulate_stiffness(const Model& m, const ProgressFn& progress) {
     }
   };
 
+  // the wire field: the quasi-static line under the pantographs' forces, through the influence
+  // lines of the two stations around each head
+  rec.field_x_m = xs;
+  auto snapshot = [&](long k) {
+    WireSnapshot w;
+    w.time_s = dt * k;
+    w.contact_m.assign(xs.size(), 0.0);
+    for (std::size_t i = 0; i < n_pan; ++i) {
+      const double x = position(i, k);
+      if (x <= xs.front() || x >= xs.back()) continue;
+      const std::size_t r = static_cast<std::size_t>(std::upper_bound(xs.begin(), xs.end(), x) - xs.begin());
+      const double a = (x - xs[r - 1]) / (xs[r] - xs[r - 1]);
+      const auto g0 = st.influence_line(static_cast<int>(r - 1)), g1 = st.influence_line(static_cast<int>(r));
+      for (std::size_t j = 0; j < xs.size(); ++j) w.contact_m[j] += forces[i] * ((1 - a) * g0[j] + a * g1[j]);
+    }
+    rec.fields.push_back(std::move(w));
+  };
+
   run_time_loop(
-      m, progress, rec,
+      m, progress, rec, field_steps,
       [&](long k) {
         for (std::size_t i = 0; i < n_pan; ++i) {
           if (!integrators[i]) continue;
@@ -111,15 +129,24 @@ Recording simulate_stiffness(const Model& m, const ProgressFn& progress) {
           }
         }
       },
-      record);
+      record, snapshot);
   return rec;
 }
 
-Recording simulate(const Model& m, const ProgressFn& progress) {
+std::vector<long> steps_at_positions(const Model& m, const std::vector<double>& positions_m) {
+  std::vector<long> out;
+  const double per_step = m.scene.run.speed_m_s() * m.time_step_s;
+  for (double x : positions_m)
+    out.push_back(std::clamp(std::lround((x - m.scene.run.start_m) / per_step), 0L, m.steps));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+Recording simulate(const Model& m, const ProgressFn& progress, const std::vector<long>& field_steps) {
   const auto start = std::chrono::steady_clock::now();
-  Recording rec = m.fe       ? simulate_fe(m, progress)
-                  : m.string ? simulate_string_modal(m, progress)
-                             : simulate_stiffness(m, progress);
+  Recording rec = m.fe       ? simulate_fe(m, progress, field_steps)
+                  : m.string ? simulate_string_modal(m, progress, field_steps)
+                             : simulate_stiffness(m, progress, field_steps);
   rec.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return rec;
 }

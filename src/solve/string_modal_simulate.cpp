@@ -55,7 +55,7 @@ struct ModalState {
 };
 }  // namespace
 
-Recording simulate_string_modal(const Model& m, const ProgressFn& progress) {
+Recording simulate_string_modal(const Model& m, const ProgressFn& progress, const std::vector<long>& field_steps) {
   const SceneDesc& s = m.scene;
   const StringModal& sm = *m.string;
   const int N = sm.contact.modes, Nm = sm.messenger.modes;
@@ -136,8 +136,22 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress) {
         }
     record(k);
   };
+  // the wire field on the static model's stations: both strings' modes, plus the left-out
+  // modes' static answer under each head on the contact wire
+  rec.field_x_m = m.statics->mesh().x_m;
+  auto snapshot = [&](long k) {
+    WireSnapshot w;
+    w.time_s = dt * k;
+    std::vector<double> shape(static_cast<std::size_t>(N));
+    for (double x : rec.field_x_m) {
+      string_mode_shapes(x, sm.contact.length_m, N, 0.0, shape.data());
+      w.contact_m.push_back(dot(cw.q, shape));
+      if (Nm == N) w.messenger_m.push_back(dot(mw.q, shape));
+    }
+    rec.fields.push_back(std::move(w));
+  };
   run_time_loop(
-      m, progress, rec,
+      m, progress, rec, field_steps,
       [&](long k) {
         // pantographs in turn: each takes the wire at t_k with the others' forces frozen for the step
         for (std::size_t i = 0; i < n_pan; ++i) {
@@ -180,7 +194,7 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress) {
         if (bad)
           throw diverged("string_modal", dt * (k + 1), "not a number, or a head beyond 10 m", "reduce run.time_step_s");
       },
-      record_now);
+      record_now, snapshot);
   return rec;
 }
 

@@ -67,6 +67,7 @@ add_library(wirewave_lib
   src/metrics/metrics.cpp
   src/metrics/validation.cpp
   src/io/output.cpp
+  src/io/read_simulation.cpp
   src/plot/figure.cpp
   src/plot/cairo_render.cpp
   src/plot/figures.cpp

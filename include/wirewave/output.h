@@ -26,10 +26,35 @@ std::string elasticity_csv(const Model& model);
 /// droppers.csv text (fe model): span, position_m, length_m, static_tension_N; "" for other models.
 std::string droppers_csv(const Model& model);
 
+/// supports.csv text: time_s, then the contact-wire uplift at each steady arm in the window,
+/// one column `support_at_<x>_m_uplift_m` per support.
+std::string supports_csv(const Recording& rec);
+
+/// wire_shapes.csv text: time_s, position_m, contact_uplift_m, messenger_uplift_m (empty when
+/// the model has no messenger field), one row per station of every wire snapshot.
+std::string wire_shapes_csv(const Recording& rec);
+
+/// run.toml text: what made the folder (wirewave version, model, steps, wall time) and every
+/// resolved scene value, so `report --from` can tell whether the folder matches a scene.
+std::string run_toml(const Model& model, const Recording& rec);
+
 /// Write the output files of `simulate` (series.csv, metrics.json, elasticity.csv, and
-/// droppers.csv for the fe model) into an existing folder.
+/// droppers.csv for the fe model; supports.csv, wire_shapes.csv and run.toml for `--from`) into
+/// an existing folder.
 void write_simulation_files(const std::string& dir, const Model& model, const Recording& rec,
                             const std::vector<std::vector<double>>& filtered, const Metrics& metrics);
+
+/// A simulate folder read back: the Recording and the filtered forces it was written from
+/// (to the precision of its CSV files).
+struct SimulationFiles {
+  Recording rec;
+  std::vector<std::vector<double>> filtered;
+};
+
+/// Read a simulate folder made from `model`'s scene. Throws SceneError (naming the file, the
+/// line and the key) when a file is missing or malformed, or the folder was made from a
+/// different scene (every differing key is listed).
+SimulationFiles read_simulation_files(const std::string& dir, const Model& model);
 
 /// Write files into `dir` atomically: they go to a temporary sibling folder that is renamed
 /// into place at the end, so a failure leaves an existing `dir` untouched.

@@ -10,11 +10,11 @@ namespace wirewave::cli {
 
 namespace {
 struct ReportArgs : SceneArgs {
-  std::string out_dir;
+  std::string out_dir, from_dir;
 };
 
 int report(const ReportArgs& args) {
-  const CompletedRun run = run_scene(args, "simulate");
+  const CompletedRun run = args.from_dir.empty() ? run_scene(args, "simulate") : reuse_run(args, args.from_dir);
   const Metrics mt = compute_metrics(run.model, run.rec, run.filtered);
   std::string dir = args.out_dir;
   if (dir.empty()) {
@@ -23,8 +23,8 @@ int report(const ReportArgs& args) {
   }
   const ReportTiming t = write_report(dir, run.model, run.rec, run.filtered, mt);
   if (!args.quiet)
-    std::printf("wrote %s/index.html (simulation %.2f s, figures %.2f s, writing %.2f s)\n", dir.c_str(),
-                run.rec.wall_time_s, t.plots_s, t.writing_s);
+    std::printf("wrote %s/index.html (simulation %.2f s%s, figures %.2f s, writing %.2f s)\n", dir.c_str(),
+                run.rec.wall_time_s, args.from_dir.empty() ? "" : ", reused", t.plots_s, t.writing_s);
   return 0;
 }
 }  // namespace
@@ -35,6 +35,9 @@ void register_report(CLI::App& app, std::function<int()>& run) {
       app.add_subcommand("report", "run a scene and write its HTML report (default: the bundled default scene)");
   add_scene_args(sub, *args, false);
   sub->add_option("-o,--output", args->out_dir, "report folder (default reports/<scene file name>)");
+  sub->add_option("--from", args->from_dir,
+                  "reuse this `simulate` output folder instead of running (it must come from the same scene and "
+                  "--set values)");
   sub->callback([&run, args] { run = [args] { return guarded([&] { return report(*args); }); }; });
 }
 

@@ -36,8 +36,9 @@ int simulate_cmd(const SimulateArgs& args) {
     std::printf("%-12s %8.1f %8.1f %9.1f %9.1f %8.1f %8.1f %7.2f %10.1f\n", p.name.c_str(), p.mean_force_N,
                 p.std_force_N, p.stat_max_force_N, p.stat_min_force_N, p.max_force_N, p.min_force_N,
                 p.contact_loss_percent, 1000 * p.max_support_uplift_m);
-  std::printf("wrote %s/{series.csv,metrics.json,elasticity.csv%s}\n", args.out_dir.c_str(),
-              m.fe ? ",droppers.csv" : "");
+  std::printf("wrote %s/{series.csv,metrics.json,elasticity.csv%s} (and supports.csv, wire_shapes.csv, run.toml "
+              "for `report --from`)\n",
+              args.out_dir.c_str(), m.fe ? ",droppers.csv" : "");
   return 0;
 }
 }  // namespace

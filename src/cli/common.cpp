@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "wirewave/error.h"
+#include "wirewave/output.h"
 #include "wirewave/plots.h"
 #include "wirewave/simulate.h"
 
@@ -40,6 +41,15 @@ CompletedRun run_scene(const SceneArgs& args, const std::string& label) {
     r.rec = simulate(r.model, [&](double f) { bar(f); }, steps_at_positions(r.model, wire_shape_positions(r.model)));
   }
   r.filtered = filtered_forces(r.model, r.rec);
+  return r;
+}
+
+CompletedRun reuse_run(const SceneArgs& args, const std::string& dir) {
+  CompletedRun r{load(args), {}, {}, {}};
+  r.model = build_model(r.scene);
+  SimulationFiles files = read_simulation_files(dir, r.model);
+  r.rec = std::move(files.rec);
+  r.filtered = std::move(files.filtered);
   return r;
 }
 

@@ -35,6 +35,9 @@ struct CompletedRun {
 /// Load, build and simulate a scene with a progress bar labelled `label` (ended before return).
 CompletedRun run_scene(const SceneArgs& args, const std::string& label);
 
+/// The same from a simulate folder made from this scene (throws SceneError if it does not match).
+CompletedRun reuse_run(const SceneArgs& args, const std::string& dir);
+
 /// Run a subcommand body: SceneError -> exit 2, RunError -> exit 1, other errors -> exit 1.
 int guarded(const std::function<int()>& body);
 

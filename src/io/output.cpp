@@ -12,6 +12,7 @@
 
 #include "../model/fe_catenary.h"
 #include "wirewave/integrator.h"
+#include "wirewave/version.h"
 
 namespace wirewave {
 
@@ -151,12 +152,61 @@ std::string droppers_csv(const Model& m) {
   return out;
 }
 
+std::string supports_csv(const Recording& rec) {
+  std::string out = "time_s";
+  char buf[64];
+  for (double x : rec.support_x_m) {
+    std::snprintf(buf, sizeof buf, ",support_at_%.3f_m_uplift_m", x);
+    out += buf;
+  }
+  out += "\n";
+  for (std::size_t k = 0; k < rec.time_s.size(); ++k) {
+    std::snprintf(buf, sizeof buf, "%.6f", rec.time_s[k]);
+    out += buf;
+    for (const auto& u : rec.support_uplift_m) {
+      std::snprintf(buf, sizeof buf, ",%.7g", u[k]);
+      out += buf;
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string wire_shapes_csv(const Recording& rec) {
+  std::string out = "time_s,position_m,contact_uplift_m,messenger_uplift_m\n";
+  char buf[96];
+  for (const auto& w : rec.fields)
+    for (std::size_t j = 0; j < rec.field_x_m.size(); ++j) {
+      std::snprintf(buf, sizeof buf, "%.6f,%.4f,%.7g,", w.time_s, rec.field_x_m[j], w.contact_m[j]);
+      out += buf;
+      if (j < w.messenger_m.size()) {
+        std::snprintf(buf, sizeof buf, "%.7g", w.messenger_m[j]);
+        out += buf;
+      }
+      out += "\n";
+    }
+  return out;
+}
+
+std::string run_toml(const Model& m, const Recording& rec) {
+  std::ostringstream o;
+  o << "# What made this folder; `wirewave report --from` reads it back.\n[run]\nwirewave = "
+    << json_string(version()) << "\ncommit = " << json_string(git_commit()) << "\nmodel = " << json_string(m.scene.run.model)
+    << "\nsteps = " << rec.steps << "\nwall_time_s = " << num(rec.wall_time_s)
+    << "\nmin_dropper_force_N = " << num(rec.min_dropper_force_N) << "\n\n# every resolved scene value\n[scene]\n";
+  for (const auto& [key, value] : m.scene.value_text) o << json_string(key) << " = " << json_string(value) << "\n";
+  return o.str();
+}
+
 void write_simulation_files(const std::string& dir, const Model& m, const Recording& rec,
                             const std::vector<std::vector<double>>& filtered, const Metrics& mt) {
   write_text_file(dir + "/series.csv", series_csv(rec, filtered));
   write_text_file(dir + "/metrics.json", metrics_json(m, rec, mt));
   write_text_file(dir + "/elasticity.csv", elasticity_csv(m));
   if (m.fe) write_text_file(dir + "/droppers.csv", droppers_csv(m));
+  write_text_file(dir + "/supports.csv", supports_csv(rec));
+  write_text_file(dir + "/wire_shapes.csv", wire_shapes_csv(rec));
+  write_text_file(dir + "/run.toml", run_toml(m, rec));
 }
 
 void write_text_file(const std::string& path, const std::string& text) {

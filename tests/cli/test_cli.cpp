@@ -253,7 +253,7 @@ TEST_CASE("cli: plot writes every standard figure as PNG and SVG") {
                    dir + "/out' --quiet");
   REQUIRE(r.code == 0);
   for (const char* name : {"p0_displacement_force", "p0_wire_uplift", "p0_force", "p0_force_histogram",
-                           "p0_force_spectrum", "support_uplift", "elasticity"}) {
+                           "p0_force_spectrum", "support_uplift", "elasticity", "wire_shapes", "en50318_ranges"}) {
     INFO(name);
     const std::string png = wwtest::read_file(dir + "/out/" + name + ".png");
     CHECK(png.size() > 5000);  // a real picture, not an empty canvas
@@ -290,4 +290,37 @@ TEST_CASE("cli: report writes a self-contained folder with every section, escape
   CHECK(refs >= 14);
   // the provenance marks of the scene reach the parameter table
   CHECK(html.find("[S] EN 50318:2002 reference model") != std::string::npos);
+}
+
+TEST_CASE("cli: report --from reuses a matching simulate folder and refuses one made from another scene") {
+  const std::string dir = wwtest::temp_dir("report_from");
+  const std::string scene = "'" + wwtest::scene_path("en50318_2002_250.toml") + "' --set 'run.model=\"stiffness\"'";
+  REQUIRE(run_cli("simulate " + scene + " -o '" + dir + "/sim' --quiet").code == 0);
+  for (const char* f : {"supports.csv", "wire_shapes.csv", "run.toml"}) CHECK(fs::exists(dir + "/sim/" + f));
+  auto r = run_cli("report " + scene + " --from '" + dir + "/sim' -o '" + dir + "/rep'");
+  REQUIRE(r.code == 0);
+  CHECK(r.out.find("reused") != std::string::npos);
+  // the statistics come back to the precision of series.csv (forces written to 1e-4 N)
+  auto stat = [](const std::string& json, const std::string& key) {
+    const auto at = json.find("\"" + key + "\": ");
+    return std::stod(json.substr(at + key.size() + 4));
+  };
+  const std::string a = wwtest::read_file(dir + "/sim/metrics.json"), b = wwtest::read_file(dir + "/rep/metrics.json");
+  for (const char* key : {"mean_force_N", "std_force_N", "max_force_N", "min_force_N", "max_support_uplift_m"})
+    CHECK(stat(b, key) == Approx(stat(a, key)).margin(1e-3));
+  const std::string html = wwtest::read_file(dir + "/rep/index.html");
+  CHECK(html.find("wire_shapes.png") != std::string::npos);
+  // another speed: exit 2, the differing key named at its line in run.toml, the report untouched
+  r = run_cli("report " + scene + " --set run.speed_kmh=260 --from '" + dir + "/sim' -o '" + dir + "/rep'");
+  CHECK(r.code == 2);
+  CHECK(r.err.find("run.toml:") != std::string::npos);
+  CHECK(r.err.find("run.speed_kmh: the folder was simulated with 250.0, the scene has 260.0") != std::string::npos);
+  for (const auto& l : lines(r.err))
+    if (l.find(": error: ") != std::string::npos) CHECK(is_problem_line(l));
+  CHECK(wwtest::read_file(dir + "/rep/index.html") == html);
+  // a folder that is not a simulate output
+  r = run_cli("report " + scene + " --from '" + dir + "' -o '" + dir + "/rep2'");
+  CHECK(r.code == 2);
+  CHECK(r.err.find("run.toml") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/rep2"));
 }

@@ -95,6 +95,10 @@ struct NamedFigure {
   FigureGroup group = FigureGroup::Engineering;
 };
 
+/// Draw a figure as PNG or SVG bytes.
+std::string figure_png(const Figure& f);
+std::string figure_svg(const Figure& f);
+
 /// Draw a figure to a PNG or an SVG file; throws std::runtime_error if it cannot write.
 void write_figure_png(const Figure& f, const std::string& path);
 void write_figure_svg(const Figure& f, const std::string& path);

@@ -15,6 +15,17 @@ namespace wirewave {
 std::vector<NamedFigure> standard_figures(const Model& model, const Recording& rec,
                                           const std::vector<std::vector<double>>& filtered, const Metrics& metrics);
 
+/// One run's low-passed forces, labelled, for a figure that overlays several runs.
+struct LabelledForces {
+  std::string label;
+  const Recording* rec = nullptr;
+  const std::vector<std::vector<double>>* filtered = nullptr;
+};
+
+/// Per pantograph: the low-passed contact force of every run against position over the
+/// window, overlaid (named `compare_p<i>_force`).
+std::vector<NamedFigure> overlaid_force_figures(const Model& model, const std::vector<LabelledForces>& runs);
+
 /// Leading-pantograph positions at which the wire-shape figure shows the contact wire: the
 /// evaluation window's start, thirds and end [m].
 std::vector<double> wire_shape_positions(const Model& model);

@@ -26,8 +26,21 @@ struct ReportTiming {
   double plots_s = 0, writing_s = 0;
 };
 
-/// Write the report into `dir` (atomically: a failure leaves a previous report intact).
+/// One model's run of the scene, for the side-by-side comparison.
+struct ComparedModel {
+  std::string model;  ///< run.model
+  std::string error;  ///< why the run failed or was refused ("" when it ran)
+  Recording rec;
+  std::vector<std::vector<double>> filtered;
+  Metrics metrics;
+  double simulated_s = 0;  ///< simulated duration [s]
+  long dofs = 0;           ///< unknowns
+};
+
+/// Write the report into `dir` (atomically: a failure leaves a previous report intact); with
+/// `compared` not empty it holds a model comparison section (table and overlaid forces).
 ReportTiming write_report(const std::string& dir, const Model& model, const Recording& rec,
-                          const std::vector<std::vector<double>>& filtered, const Metrics& metrics);
+                          const std::vector<std::vector<double>>& filtered, const Metrics& metrics,
+                          const std::vector<ComparedModel>& compared = {});
 
 }  // namespace wirewave

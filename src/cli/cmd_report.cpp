@@ -4,6 +4,7 @@
 
 #include "common.h"
 #include "subcommands.h"
+#include "wirewave/error.h"
 #include "wirewave/report.h"
 
 namespace wirewave::cli {
@@ -11,7 +12,42 @@ namespace wirewave::cli {
 namespace {
 struct ReportArgs : SceneArgs {
   std::string out_dir, from_dir;
+  bool compare_models = false;
 };
+
+// the scene with every model: the report's own run where the model is the scene's, a fresh
+// run with run.model replaced otherwise; a model that refuses the scene or fails is recorded
+std::vector<ComparedModel> compare_models(const ReportArgs& args, const CompletedRun& own) {
+  std::vector<ComparedModel> out;
+  for (const char* model : {"stiffness", "string_modal", "fe"}) {
+    ComparedModel c;
+    c.model = model;
+    try {
+      if (own.scene.run.model == model) {
+        c.rec = own.rec;
+        c.filtered = own.filtered;
+        c.metrics = compute_metrics(own.model, own.rec, own.filtered);
+        c.simulated_s = own.model.duration_s();
+        c.dofs = own.model.dofs();
+      } else {
+        SceneArgs other = args;
+        other.sets.push_back(std::string("run.model=\"") + model + "\"");
+        const CompletedRun run = run_scene(other, model);
+        c.rec = run.rec;
+        c.filtered = run.filtered;
+        c.metrics = compute_metrics(run.model, run.rec, run.filtered);
+        c.simulated_s = run.model.duration_s();
+        c.dofs = run.model.dofs();
+      }
+    } catch (const SceneError& e) {
+      c.error = e.problems().empty() ? e.what() : e.problems().front().key + ": " + e.problems().front().message;
+    } catch (const RunError& e) {
+      c.error = e.what();
+    }
+    out.push_back(std::move(c));
+  }
+  return out;
+}
 
 int report(const ReportArgs& args) {
   const CompletedRun run = args.from_dir.empty() ? run_scene(args, "simulate") : reuse_run(args, args.from_dir);
@@ -21,7 +57,8 @@ int report(const ReportArgs& args) {
     std::string stem = run.scene.source_path.substr(run.scene.source_path.find_last_of('/') + 1);
     dir = "reports/" + stem.substr(0, stem.rfind('.'));
   }
-  const ReportTiming t = write_report(dir, run.model, run.rec, run.filtered, mt);
+  const auto compared = args.compare_models ? compare_models(args, run) : std::vector<ComparedModel>{};
+  const ReportTiming t = write_report(dir, run.model, run.rec, run.filtered, mt, compared);
   if (!args.quiet)
     std::printf("wrote %s/index.html (simulation %.2f s%s, figures %.2f s, writing %.2f s)\n", dir.c_str(),
                 run.rec.wall_time_s, args.from_dir.empty() ? "" : ", reused", t.plots_s, t.writing_s);
@@ -38,6 +75,8 @@ void register_report(CLI::App& app, std::function<int()>& run) {
   sub->add_option("--from", args->from_dir,
                   "reuse this `simulate` output folder instead of running (it must come from the same scene and "
                   "--set values)");
+  sub->add_flag("--compare-models", args->compare_models,
+                "also run the scene with every model (stiffness, string_modal, fe) and compare them side by side");
   sub->callback([&run, args] { run = [args] { return guarded([&] { return report(*args); }); }; });
 }
 

@@ -224,25 +224,47 @@ void draw(const Figure& f, cairo_t* cr) {
 }
 }  // namespace
 
-void write_figure_png(const Figure& f, const std::string& path) {
+namespace {
+cairo_status_t append_bytes(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+void write_bytes(const std::string& bytes, const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  const bool ok = f && std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  if (f && std::fclose(f) != 0) throw std::runtime_error("cannot write " + path);
+  if (!ok) throw std::runtime_error("cannot write " + path);
+}
+}  // namespace
+
+std::string figure_png(const Figure& f) {
   cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, f.width_px, f.height_px);
   cairo_t* cr = cairo_create(surface);
   draw(f, cr);
   cairo_destroy(cr);
-  const cairo_status_t st = cairo_surface_write_to_png(surface, path.c_str());
+  std::string bytes;
+  const cairo_status_t st = cairo_surface_write_to_png_stream(surface, append_bytes, &bytes);
   cairo_surface_destroy(surface);
-  if (st != CAIRO_STATUS_SUCCESS) throw std::runtime_error("cannot write " + path + ": " + cairo_status_to_string(st));
+  if (st != CAIRO_STATUS_SUCCESS) throw std::runtime_error(std::string("cannot draw a figure: ") + cairo_status_to_string(st));
+  return bytes;
 }
 
-void write_figure_svg(const Figure& f, const std::string& path) {
-  cairo_surface_t* surface = cairo_svg_surface_create(path.c_str(), f.width_px, f.height_px);
+std::string figure_svg(const Figure& f) {
+  std::string bytes;
+  cairo_surface_t* surface = cairo_svg_surface_create_for_stream(append_bytes, &bytes, f.width_px, f.height_px);
   cairo_t* cr = cairo_create(surface);
   draw(f, cr);
   cairo_destroy(cr);
   cairo_surface_finish(surface);
   const cairo_status_t st = cairo_surface_status(surface);
   cairo_surface_destroy(surface);
-  if (st != CAIRO_STATUS_SUCCESS) throw std::runtime_error("cannot write " + path + ": " + cairo_status_to_string(st));
+  if (st != CAIRO_STATUS_SUCCESS) throw std::runtime_error(std::string("cannot draw a figure: ") + cairo_status_to_string(st));
+  return bytes;
 }
+
+void write_figure_png(const Figure& f, const std::string& path) { write_bytes(figure_png(f), path); }
+
+void write_figure_svg(const Figure& f, const std::string& path) { write_bytes(figure_svg(f), path); }
 
 }  // namespace wirewave

@@ -8,6 +8,30 @@
 
 namespace wirewave {
 
+std::vector<NamedFigure> overlaid_force_figures(const Model& m, const std::vector<LabelledForces>& runs) {
+  std::vector<NamedFigure> out;
+  const double w0 = m.scene.analysis.window_start_m, w1 = m.scene.analysis.window_end_m;
+  for (std::size_t i = 0; i < m.pantographs.size(); ++i) {
+    Figure f;
+    f.title = "Low-passed contact force of " + m.pantographs[i].name + ", every model";
+    f.x.label = "pantograph position [m]";
+    f.y_left.label = "contact force [N]";
+    for (const auto& r : runs) {
+      Series s;
+      s.label = r.label;
+      const auto& tr = r.rec->pantographs[i];
+      for (std::size_t k = 0; k < tr.position_m.size(); ++k)
+        if (tr.position_m[k] >= w0 && tr.position_m[k] <= w1) {
+          s.x.push_back(tr.position_m[k]);
+          s.y.push_back((*r.filtered)[i][k]);
+        }
+      f.series.push_back(std::move(s));
+    }
+    out.push_back({"compare_p" + std::to_string(i) + "_force", f, FigureGroup::Engineering});
+  }
+  return out;
+}
+
 std::vector<double> wire_shape_positions(const Model& m) {
   const double w0 = m.scene.analysis.window_start_m, w1 = m.scene.analysis.window_end_m;
   return {w0, w0 + (w1 - w0) / 3, w0 + 2 * (w1 - w0) / 3, w1};

@@ -90,10 +90,15 @@ void figure_html(std::ostringstream& o, const NamedFigure& f) {
 }  // namespace
 
 ReportTiming write_report(const std::string& dir, const Model& m, const Recording& rec,
-                          const std::vector<std::vector<double>>& filtered, const Metrics& mt) {
+                          const std::vector<std::vector<double>>& filtered, const Metrics& mt,
+                          const std::vector<ComparedModel>& compared) {
   ReportTiming timing;
   const auto t0 = std::chrono::steady_clock::now();
   const auto figures = standard_figures(m, rec, filtered, mt);
+  std::vector<LabelledForces> runs;
+  for (const auto& c : compared)
+    if (c.error.empty()) runs.push_back({c.model, &c.rec, &c.filtered});
+  const auto comparison = compared.empty() ? std::vector<NamedFigure>{} : overlaid_force_figures(m, runs);
   const SceneDesc& s = m.scene;
   const auto checks = quality_checks(m, mt);
   bool all_pass = true;
@@ -136,6 +141,32 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
   for (const auto& f : figures)
     if (f.group == FigureGroup::Engineering) figure_html(o, f);
   o << "</section>\n";
+  // the same scene with every model
+  if (!compared.empty()) {
+    o << "<section id=\"model-comparison\"><h2>Every model on this scene</h2><p>The scene as given, with only "
+         "<span class=\"mark\">run.model</span> changed; statistics as above.</p><table id=\"comparison-table\">"
+         "<tr><th>model</th><th>pantograph</th><th>Fm [N]</th><th>sd [N]</th><th>max [N]</th><th>min [N]</th>"
+         "<th>contact loss [%]</th><th>support uplift [mm]</th><th>unknowns</th><th>wall time [s]</th>"
+         "<th>real-time factor</th></tr>\n";
+    for (const auto& c : compared) {
+      if (!c.error.empty()) {
+        o << "<tr><td>" << html_escape(c.model) << "</td><td colspan=\"10\" class=\"bad\">did not run: "
+          << html_escape(c.error) << "</td></tr>\n";
+        continue;
+      }
+      for (const auto& p : c.metrics.pantographs)
+        o << "<tr><td>" << html_escape(c.model) << (c.model == s.run.model ? " (this report)" : "") << "</td><td>"
+          << html_escape(p.name) << "</td><td class=\"n\">" << num(p.mean_force_N) << "</td><td class=\"n\">"
+          << num(p.std_force_N) << "</td><td class=\"n\">" << num(p.max_force_N) << "</td><td class=\"n\">"
+          << num(p.min_force_N) << "</td><td class=\"n\">" << num(p.contact_loss_percent) << "</td><td class=\"n\">"
+          << num(1000 * p.max_support_uplift_m) << "</td><td class=\"n\">" << c.dofs << "</td><td class=\"n\">"
+          << num(c.rec.wall_time_s, 3) << "</td><td class=\"n\">"
+          << num(c.simulated_s / std::max(c.rec.wall_time_s, 1e-9), 3) << "</td></tr>\n";
+    }
+    o << "</table>\n";
+    for (const auto& f : comparison) figure_html(o, f);
+    o << "</section>\n";
+  }
   // the catenary
   const WaveFacts& w = m.waves;
   o << "<section id=\"catenary\"><h2>The catenary</h2><table>"
@@ -193,15 +224,19 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
     << " s (real-time factor " << num(m.duration_s() / std::max(rec.wall_time_s, 1e-9), 3) << ")</td></tr>"
     << "<tr><th>date</th><td>" << date << "</td></tr><tr><th>scene file</th><td>" << html_escape(s.source_path)
     << "</td></tr></table></section>\n</body></html>\n";
+  // every figure drawn in memory, so the plots' time is apart from the writing
+  std::vector<std::pair<std::string, std::string>> files;  // name, bytes
+  for (const auto* group : {&figures, &comparison})
+    for (const auto& f : *group) {
+      files.emplace_back(f.name + ".png", figure_png(f.figure));
+      files.emplace_back(f.name + ".svg", figure_svg(f.figure));
+    }
   const auto t1 = std::chrono::steady_clock::now();
 
   // the folder: page, figures, data
   write_dir_atomically(dir, [&](const std::string& d) {
     write_text_file(d + "/index.html", o.str());
-    for (const auto& f : figures) {
-      write_figure_png(f.figure, d + "/" + f.name + ".png");
-      write_figure_svg(f.figure, d + "/" + f.name + ".svg");
-    }
+    for (const auto& [name, bytes] : files) write_text_file(d + "/" + name, bytes);
     write_simulation_files(d, m, rec, filtered, mt);
   });
   const auto t2 = std::chrono::steady_clock::now();

@@ -324,3 +324,22 @@ TEST_CASE("cli: report --from reuses a matching simulate folder and refuses one 
   CHECK(r.err.find("run.toml") != std::string::npos);
   CHECK_FALSE(fs::exists(dir + "/rep2"));
 }
+
+TEST_CASE("cli: report --compare-models runs every model and records the one that refuses the scene") {
+  const std::string dir = wwtest::temp_dir("report_compare");
+  // a coarse 10 ms step: the fe and stiffness models (Newmark) take it, the string model's
+  // central difference is refused (its stability limit is 7.6 ms here)
+  auto r = run_cli("report '" + wwtest::scene_path("en50318_2002_250.toml") +
+                   "' --set run.time_step_s=0.01 --set run.end_m=320 --set analysis.window_end_m=300 "
+                   "--compare-models -o '" + dir + "/out' --quiet");
+  REQUIRE(r.code == 0);
+  const std::string html = wwtest::read_file(dir + "/out/index.html");
+  REQUIRE(html.find("<section id=\"model-comparison\"") != std::string::npos);
+  const auto table = html.substr(html.find("id=\"comparison-table\""));
+  CHECK(table.find("<td>stiffness</td>") != std::string::npos);
+  CHECK(table.find("<td>fe (this report)</td>") != std::string::npos);
+  CHECK(table.find("<td>string_modal</td><td colspan=\"10\" class=\"bad\">did not run: run.time_step_s:") !=
+        std::string::npos);
+  CHECK(fs::exists(dir + "/out/compare_p0_force.png"));
+  CHECK(fs::exists(dir + "/out/compare_p0_force.svg"));
+}

@@ -99,6 +99,7 @@ enable_testing()
 add_executable(wirewave_tests
   tests/main.cpp
   tests/helpers.cpp
+  tests/image.cpp
   tests/unit/test_scene.cpp
   tests/unit/test_filter.cpp
   tests/unit/test_metrics.cpp
@@ -111,6 +112,7 @@ add_executable(wirewave_tests
   tests/physics/test_string_modal.cpp
   tests/physics/test_wire_field.cpp
   tests/cli/test_cli.cpp
+  tests/cli/test_browser.cpp
 )
 target_include_directories(wirewave_tests PRIVATE src)
 target_link_libraries(wirewave_tests PRIVATE wirewave_lib Catch2::Catch2 Eigen3::Eigen PkgConfig::CAIRO)

@@ -82,11 +82,14 @@ struct BandLayout {
 };
 BandLayout layout_bands(const Figure& f);
 
+/// The text right of a range chart row: value, unit and verdict.
+std::string band_value_text(const Band& b);
+
 /// The colour-blind-safe palette (Okabe-Ito) as 0xRRGGBB, in order of use.
 const std::vector<unsigned>& figure_palette();
 
 /// Where a report shows a figure.
-enum class FigureGroup { Paper, Engineering, Catenary };
+enum class FigureGroup { Verdict, Paper, Engineering, Catenary };
 
 /// A figure with the file name it is written under (without extension).
 struct NamedFigure {

@@ -97,8 +97,7 @@ void draw_range_chart(const Figure& f, cairo_t* cr) {
     // label left, value and verdict right
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
     text(cr, b.label, l.left - 0.8 * font, y, 1.0, 0.5);
-    text(cr, value_text(b.value) + " " + b.unit + (b.pass() ? "  in range" : "  OUT of range"), l.right + 0.8 * font, y,
-         0.0, 0.5);
+    text(cr, band_value_text(b), l.right + 0.8 * font, y, 0.0, 0.5);
   }
 }
 

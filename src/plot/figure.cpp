@@ -1,6 +1,7 @@
 // The figure layer's geometry: nice ticks, resolved ranges, the plot area. No drawing here.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "wirewave/figure.h"
 
@@ -81,11 +82,23 @@ FrameLayout layout_figure(const Figure& f) {
   return l;
 }
 
+std::string band_value_text(const Band& b) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.4g", b.value);
+  return std::string(buf) + " " + b.unit + (b.pass() ? "  in range" : "  OUT of range");
+}
+
 BandLayout layout_bands(const Figure& f) {
   BandLayout l;
   const double font = std::max(11.0, f.height_px / 36.0);
-  l.left = 0.36 * f.width_px;  // room for the row labels
-  l.right = f.width_px - 0.22 * f.width_px;  // room for value and band text
+  // room for the row labels left and the value texts right (DejaVu Sans: about 0.62 em a glyph)
+  std::size_t label = 0, value = 0;
+  for (const auto& b : f.bands) {
+    label = std::max(label, b.label.size());
+    value = std::max(value, band_value_text(b).size());
+  }
+  l.left = std::min(0.4 * f.width_px, (0.62 * static_cast<double>(label) + 1.5) * font);
+  l.right = f.width_px - std::min(0.4 * f.width_px, (0.62 * static_cast<double>(value) + 1.5) * font);
   l.top = (f.title.empty() ? 1.0 : 3.0) * font;
   l.row_height = (f.height_px - l.top - 2.6 * font) / static_cast<double>(std::max<std::size_t>(1, f.bands.size()));
   return l;

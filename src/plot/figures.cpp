@@ -192,7 +192,7 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
     for (const auto& c : check_case(*vc, mt.pantographs[0]))
       f.bands.push_back({c.range.label, c.range.unit, c.range.lo, c.range.hi, c.value});
     f.height_px = 60 + 52 * static_cast<int>(f.bands.size());
-    out.push_back({"en50318_ranges", f});
+    out.push_back({"en50318_ranges", f, FigureGroup::Verdict});
   }
   // engineering: uplift at each steady arm in the window
   if (!rec.support_x_m.empty()) {

@@ -2,6 +2,7 @@
 // catenary, the scene with every parameter and its provenance, and the run facts.
 #include "wirewave/report.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -12,6 +13,7 @@
 #include "wirewave/integrator.h"
 #include "wirewave/output.h"
 #include "wirewave/plots.h"
+#include "wirewave/validation.h"
 #include "wirewave/version.h"
 
 namespace wirewave {
@@ -119,7 +121,17 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
     o << "<tr><td>" << html_escape(c.pantograph) << "</td><td>" << html_escape(c.what) << "</td><td class=\"n\">"
       << num(c.value) << "</td><td>" << html_escape(c.criterion) << "</td><td class=\""
       << (c.pass ? "ok\">pass" : "bad\">fail") << "</td><td>" << html_escape(c.source) << "</td></tr>\n";
-  o << "</table></div></section>\n";
+  o << "</table></div>\n";
+  // a validation case: its acceptance ranges next to the verdict
+  if (const auto vc = validation_case_of(s); vc && !mt.pantographs.empty()) {
+    const auto checked = check_case(*vc, mt.pantographs[0]);
+    const auto inside = std::count_if(checked.begin(), checked.end(), [](const CheckedStatistic& c) { return c.pass; });
+    o << "<p id=\"validation\"><b>EN 50318:2002 validation:</b> " << inside << " of " << checked.size()
+      << " statistics of the leading pantograph inside the reference ranges (" << html_escape(vc->source) << ").</p>\n";
+    for (const auto& f : figures)
+      if (f.group == FigureGroup::Verdict) figure_html(o, f);
+  }
+  o << "</section>\n";
   // metrics
   o << "<section id=\"metrics\"><h2>Contact force statistics</h2><table "
        "id=\"metrics-table\"><tr><th>pantograph</th><th>Fm [N]</th>"

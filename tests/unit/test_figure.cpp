@@ -1,47 +1,26 @@
 // The figure layer: nice ticks, where a data point lands, colours, and golden images of fixed
 // synthetic figures (tolerance from rendering-notes.md; regenerate only with
 // WIREWAVE_REGEN_GOLDEN=1 build/wirewave_tests "[golden]").
-#include <cairo.h>
-
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 
 #include "../helpers.h"
+#include "../image.h"
 #include "wirewave/figure.h"
 #include "wirewave/plots.h"
 
 using namespace wirewave;
+using wwtest::artifacts;
+using wwtest::Image;
+using wwtest::load_png;
 namespace fs = std::filesystem;
 
 namespace {
-// an RGB image read back from a PNG
-struct Image {
-  int w = 0, h = 0;
-  std::vector<unsigned> rgb;  // 0xRRGGBB per pixel
-};
-Image load_png(const std::string& path) {
-  Image im;
-  cairo_surface_t* s = cairo_image_surface_create_from_png(path.c_str());
-  if (cairo_surface_status(s) == CAIRO_STATUS_SUCCESS) {
-    cairo_surface_flush(s);
-    im.w = cairo_image_surface_get_width(s);
-    im.h = cairo_image_surface_get_height(s);
-    const int stride = cairo_image_surface_get_stride(s);
-    const unsigned char* data = cairo_image_surface_get_data(s);
-    for (int y = 0; y < im.h; ++y)
-      for (int x = 0; x < im.w; ++x) {
-        unsigned v;
-        std::memcpy(&v, data + y * stride + 4 * x, 4);  // native-endian ARGB32 / RGB24
-        im.rgb.push_back(v & 0xFFFFFF);
-      }
-  }
-  cairo_surface_destroy(s);
-  return im;
-}
-
 Figure two_axes_figure() {
   Figure f;
   f.title = "Golden: displacement and force";
@@ -65,55 +44,35 @@ Figure two_axes_figure() {
   return f;
 }
 
-std::string artifacts() {
-  const std::string d = std::string(WIREWAVE_TEST_TMP) + "/../test-artifacts";
-  fs::create_directories(d);
-  return d;
+Figure histogram_figure() {
+  Figure f;
+  f.title = "Golden: histogram with marks";
+  f.x.label = "force [N]";
+  f.y_left.label = "share [%]";
+  f.width_px = 480;
+  f.height_px = 300;
+  Series b;
+  b.kind = Series::Kind::Bars;
+  for (int j = 0; j < 30; ++j) {
+    const double x = 40 + 5 * j;
+    b.x.push_back(x + 2.5);
+    b.y.push_back(10 * std::exp(-0.5 * std::pow((x - 115) / 25, 2)));
+  }
+  f.series = {b};
+  f.marks_x = {40, 115, 190};
+  return f;
 }
 
-// the tolerance of rendering-notes.md: channel tolerance 8, at most 0.02 % of pixels beyond, PSNR >= 50 dB
-void check_golden(const std::string& name, const Figure& f) {
-  const std::string golden = std::string(WIREWAVE_SOURCE_DIR) + "/tests/golden/" + name + ".png";
-  const std::string actual = artifacts() + "/" + name + ".actual.png";
-  write_figure_png(f, actual);
-  if (std::getenv("WIREWAVE_REGEN_GOLDEN")) {
-    fs::copy_file(actual, golden, fs::copy_options::overwrite_existing);
-    WARN("regenerated " << golden);
-    return;
-  }
-  const Image a = load_png(actual), g = load_png(golden);
-  REQUIRE(g.w == a.w);
-  REQUIRE(g.h == a.h);
-  long beyond = 0;
-  double se = 0;
-  Image diff = a;
-  for (std::size_t i = 0; i < a.rgb.size(); ++i) {
-    int worst = 0;
-    for (int sh : {0, 8, 16}) {
-      const int d = std::abs(static_cast<int>((a.rgb[i] >> sh) & 255) - static_cast<int>((g.rgb[i] >> sh) & 255));
-      worst = std::max(worst, d);
-      se += d * d;
-    }
-    beyond += worst > 8;
-    diff.rgb[i] = worst > 8 ? 0xFF0000 : 0xFFFFFF;
-  }
-  const double mse = se / (3.0 * static_cast<double>(a.rgb.size()));
-  const double psnr = mse > 0 ? 10 * std::log10(255.0 * 255.0 / mse) : 1e9;
-  const double share = static_cast<double>(beyond) / static_cast<double>(a.rgb.size());
-  INFO(name << ": " << beyond << " pixels beyond tolerance (" << 100 * share << " %), PSNR " << psnr
-            << " dB; actual image in " << actual);
-  if (share > 2e-4 || psnr < 50) {
-    // a diff image beside the actual one
-    cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, a.w, a.h);
-    unsigned char* data = cairo_image_surface_get_data(s);
-    const int stride = cairo_image_surface_get_stride(s);
-    for (int y = 0; y < a.h; ++y) std::memcpy(data + y * stride, &diff.rgb[static_cast<std::size_t>(y * a.w)], 4 * a.w);
-    cairo_surface_mark_dirty(s);
-    cairo_surface_write_to_png(s, (artifacts() + "/" + name + ".diff.png").c_str());
-    cairo_surface_destroy(s);
-  }
-  CHECK(share <= 2e-4);
-  CHECK(psnr >= 50);
+Figure range_figure() {
+  Figure f;
+  f.title = "Golden: range chart";
+  f.width_px = 480;
+  f.height_px = 260;
+  f.bands = {{"inside", "N", 110, 120, 116},
+             {"below", "N", 26, 31, 24},
+             {"far above", "mm", 48, 55, 90},
+             {"one value", "%", 0, 0, 0}};
+  return f;
 }
 }  // namespace
 
@@ -170,14 +129,55 @@ TEST_CASE("figure: a plotted point lands at the pixel its data coordinates map t
   CHECK(sy / n == Approx(l.px_y(0.4)).margin(1.0));
 }
 
-TEST_CASE("figure: golden image of a two-axis line plot", "[golden]") { check_golden("two_axes", two_axes_figure()); }
+TEST_CASE("figure: golden images of a two-axis line plot, a histogram and a range chart", "[golden]") {
+  const auto golden = [](const std::string& name, const Figure& f) {
+    wwtest::check_golden(name, [&](const std::string& path) { write_figure_png(f, path); });
+  };
+  golden("two_axes", two_axes_figure());
+  golden("histogram", histogram_figure());
+  golden("range_chart", range_figure());
+}
 
-TEST_CASE("figure: SVG output is written and byte-stable apart from surface ids") {
-  const std::string path = artifacts() + "/two_axes.svg";
-  write_figure_svg(two_axes_figure(), path);
-  const std::string svg = wwtest::read_file(path);
-  CHECK(svg.find("<svg") != std::string::npos);
-  CHECK(svg.size() > 2000);
+TEST_CASE("figure: a range chart puts each value at its place in its band, coloured by its verdict") {
+  const Figure f = range_figure();
+  const std::string path = artifacts() + "/range_probe.png";
+  write_figure_png(f, path);
+  const Image im = load_png(path);
+  const BandLayout l = layout_bands(f);
+  for (std::size_t r = 0; r < f.bands.size(); ++r) {
+    const Band& b = f.bands[r];
+    INFO(b.label);
+    const int x = static_cast<int>(l.px(b, b.value)), y = static_cast<int>(l.row_y(r));
+    // the dot (or the arrow at the scale's end) is drawn in green when in range, vermillion when not
+    const unsigned want = b.pass() ? 0x009E73 : 0xD55E00;
+    int hits = 0;
+    for (int dy = -3; dy <= 3; ++dy)
+      for (int dx = -3; dx <= 3; ++dx) hits += im.at(std::clamp(x + dx, 0, im.w - 1), y + dy) == want;
+    CHECK(hits >= 10);
+  }
+}
+
+TEST_CASE("figure: the same SVG twice differs only in Cairo's surface ids") {
+  const std::string a = figure_svg(two_axes_figure()), b = figure_svg(two_axes_figure());
+  CHECK(a.find("<svg") != std::string::npos);
+  CHECK(a.find("width=\"480pt\" height=\"300pt\"") != std::string::npos);
+  // Cairo numbers its surfaces per process: strip the ids, the rest must be identical
+  const auto strip = [](std::string s) {
+    std::string out;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (s.compare(i, 7, "surface") == 0) {
+        out += "surface#";
+        i += 7;
+        while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i;
+        --i;
+        continue;
+      }
+      out += s[i];
+    }
+    return out;
+  };
+  CHECK(strip(a) == strip(b));
+  CHECK(a.size() > 5000);
 }
 
 TEST_CASE("figure: the amplitude spectrum shows a sine's amplitude at its frequency") {

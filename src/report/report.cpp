@@ -81,7 +81,7 @@ th{background:#f2f6fa}td.n{text-align:right;font-variant-numeric:tabular-nums}
 .verdict{border:3px solid;padding:.6em 1em;border-radius:6px}.pass{border-color:#009E73}.fail{border-color:#D55E00}
 .ok{color:#007a58;font-weight:bold}.bad{color:#b34700;font-weight:bold}
 figure{margin:1em 0}figure img{width:100%;border:1px solid #ddd}figcaption{font-size:.9em;color:#555}
-.mark{font-family:monospace;color:#555}
+.mark{font-family:monospace;color:#555}td.u{white-space:nowrap}
 @media print{h2{page-break-after:avoid}figure{page-break-inside:avoid}}
 )";
 
@@ -218,7 +218,7 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
     if (it != s.provenance.end()) prov = it->second;
     const bool defaulted = std::find(s.defaulted_keys.begin(), s.defaulted_keys.end(), key) != s.defaulted_keys.end();
     o << "<tr><td class=\"mark\">" << html_escape(key) << "</td><td>" << html_escape(value)
-      << (defaulted ? " (default)" : "") << "</td><td>" << html_escape(k ? k->unit : "") << "</td><td>"
+      << (defaulted ? " (default)" : "") << "</td><td class=\"u\">" << html_escape(k ? k->unit : "") << "</td><td>"
       << html_escape(prov) << "</td></tr>\n";
   }
   o << "</table></section>\n";

@@ -68,6 +68,9 @@ add_library(wirewave_lib
   src/metrics/validation.cpp
   src/io/output.cpp
   src/io/read_simulation.cpp
+  src/study/study.cpp
+  src/study/run_study.cpp
+  src/study/study_report.cpp
   src/plot/figure.cpp
   src/plot/cairo_render.cpp
   src/plot/figures.cpp
@@ -91,6 +94,7 @@ add_executable(wirewave
   src/cli/cmd_validate.cpp
   src/cli/cmd_plot.cpp
   src/cli/cmd_report.cpp
+  src/cli/cmd_sweep.cpp
 )
 target_link_libraries(wirewave PRIVATE wirewave_lib CLI11::CLI11)
 
@@ -113,6 +117,7 @@ add_executable(wirewave_tests
   tests/physics/test_wire_field.cpp
   tests/cli/test_cli.cpp
   tests/cli/test_browser.cpp
+  tests/cli/test_sweep.cpp
 )
 target_include_directories(wirewave_tests PRIVATE src)
 target_link_libraries(wirewave_tests PRIVATE wirewave_lib Catch2::Catch2 Eigen3::Eigen PkgConfig::CAIRO)

@@ -21,6 +21,7 @@ struct SceneProblem {
   SourceLoc loc;
   std::string key;      ///< dotted key, e.g. "pantograph[1].offset_m"
   std::string message;  ///< what is wrong, ending with what is allowed in parentheses
+  bool consistency = false;  ///< found by the cross-checks of values that are each valid
 
   /// "FILE:LINE:COL: error: KEY: message", the format of every scene error.
   std::string str() const;
@@ -35,6 +36,9 @@ class SceneError : public std::runtime_error {
  private:
   std::vector<SceneProblem> problems_;
 };
+
+/// A SceneError of one problem.
+SceneError scene_error(const SourceLoc& loc, const std::string& key, const std::string& message);
 
 /// A run that failed while computing: divergence, NaN, singular system (exit code 1).
 class RunError : public std::runtime_error {

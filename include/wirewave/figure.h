@@ -32,6 +32,12 @@ struct Band {
   bool pass() const { return value >= lo && value <= hi; }
 };
 
+/// One row of a tornado chart: a bar from lo to hi on the chart's shared x axis.
+struct SpanRow {
+  std::string label;
+  double lo = 0, hi = 0;
+};
+
 /// A whole figure: one x axis shared by a left and an optional right y axis; or, when `bands`
 /// is not empty, a range chart (one row per band, each on its own scale around its band).
 struct Figure {
@@ -40,6 +46,7 @@ struct Figure {
   std::vector<Series> series;
   std::vector<double> marks_x;  ///< dashed vertical lines at these x (e.g. the evaluation window)
   std::vector<Band> bands;      ///< range chart rows (then series and axes are unused)
+  std::vector<SpanRow> spans;   ///< tornado chart rows, top first, on the x axis (marks_x: the base line)
   int width_px = 900;
   int height_px = 500;
   /// Whether any series uses the right axis.
@@ -81,6 +88,15 @@ struct BandLayout {
   double row_y(std::size_t row) const { return top + (static_cast<double>(row) + 0.5) * row_height; }
 };
 BandLayout layout_bands(const Figure& f);
+
+/// Where a tornado chart's rows land: the shared x axis and the rows' centre lines.
+struct SpanLayout {
+  double left = 0, right = 0, top = 0, bottom = 0, row_height = 0;
+  Ticks x;
+  double px(double v) const { return left + (v - x.lo) / (x.hi - x.lo) * (right - left); }
+  double row_y(std::size_t row) const { return top + (static_cast<double>(row) + 0.5) * row_height; }
+};
+SpanLayout layout_spans(const Figure& f);
 
 /// The text right of a range chart row: value, unit and verdict.
 std::string band_value_text(const Band& b);

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "wirewave/figure.h"
 #include "wirewave/metrics.h"
 
 namespace wirewave {
@@ -20,6 +21,12 @@ std::vector<QualityCheck> quality_checks(const Model& model, const Metrics& metr
 
 /// Text made safe for HTML (& < > " ').
 std::string html_escape(const std::string& text);
+
+/// The style sheet every wirewave report uses (embedded in each page: no external files).
+const char* report_css();
+
+/// A figure in a report page: its PNG, caption and a link to its SVG.
+std::string figure_html(const NamedFigure& figure);
 
 /// Seconds spent on each stage of a report.
 struct ReportTiming {

@@ -59,7 +59,7 @@ int guarded(const std::function<int()>& body) {
   } catch (const SceneError& e) {
     for (const auto& p : e.problems()) std::cerr << p.str() << "\n";
     std::cerr << e.problems().size() << " problem" << (e.problems().size() == 1 ? "" : "s")
-              << " in the scene; nothing was written\n";
+              << " in the input; nothing was written\n";
     return 2;
   } catch (const RunError& e) {
     std::cerr << "error: " << e.what() << "\nno output was written\n";
@@ -77,16 +77,16 @@ Progress::~Progress() {
   if (shown_) std::fputs("\n", stderr);
 }
 
-void Progress::operator()(double f) {
+void Progress::operator()(double f, const std::string& detail) {
   if (!enabled_) return;
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   if (elapsed < 1.0) return;
   shown_ = true;
   const int width = 30, filled = static_cast<int>(f * width);
   const double left = f > 0 ? elapsed * (1 - f) / f : 0;
-  std::fprintf(stderr, "\r%s [%s%s] %3.0f%%  %.0f s left ", label_.c_str(),
+  std::fprintf(stderr, "\r%s [%s%s] %3.0f%% %s %.0f s left ", label_.c_str(),
                std::string(static_cast<std::size_t>(filled), '#').c_str(),
-               std::string(static_cast<std::size_t>(width - filled), '.').c_str(), 100 * f, left);
+               std::string(static_cast<std::size_t>(width - filled), '.').c_str(), 100 * f, detail.c_str(), left);
   std::fflush(stderr);
 }
 

@@ -49,8 +49,8 @@ class Progress {
  public:
   Progress(bool quiet, std::string label);
   ~Progress();
-  /// Report the share done (0..1).
-  void operator()(double fraction);
+  /// Report the share done (0..1), with an optional detail such as "12/40 cases".
+  void operator()(double fraction, const std::string& detail = "");
 
  private:
   bool enabled_;

@@ -11,4 +11,5 @@ void register_scene_reference(CLI::App& app, std::function<int()>& run);
 void register_validate(CLI::App& app, std::function<int()>& run);
 void register_plot(CLI::App& app, std::function<int()>& run);
 void register_report(CLI::App& app, std::function<int()>& run);
+void register_sweep(CLI::App& app, std::function<int()>& run);
 }  // namespace wirewave::cli

@@ -14,7 +14,7 @@ namespace wirewave {
 
 namespace {
 [[noreturn]] void fail(const std::string& file, int line, const std::string& key, const std::string& what) {
-  throw SceneError({{{file, line, 0}, key, what}});
+  throw scene_error({file, line, 0}, key, what);
 }
 
 // a CSV file of numbers: its header and its columns (an empty cell reads as NaN)
@@ -75,9 +75,9 @@ SimulationFiles read_simulation_files(const std::string& dir, const Model& m) {
     run = toml::parse_file(run_path);
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
-    throw SceneError({{{run_path, static_cast<int>(b.line), static_cast<int>(b.column)},
+    throw scene_error({run_path, static_cast<int>(b.line), static_cast<int>(b.column)}, 
                        "run.toml",
-                       std::string(e.description()) + " (expected the run.toml `wirewave simulate` writes)"}});
+                       std::string(e.description()) + " (expected the run.toml `wirewave simulate` writes)");
   }
   const toml::table* made_from = run["scene"].as_table();
   if (!made_from) fail(run_path, 0, "scene", "table missing (expected every resolved scene value)");

@@ -101,8 +101,46 @@ void draw_range_chart(const Figure& f, cairo_t* cr) {
   }
 }
 
+// a tornado chart: one bar per row on a shared x axis, the base value as a dashed line
+void draw_tornado(const Figure& f, cairo_t* cr) {
+  const SpanLayout l = layout_spans(f);
+  const double font = std::max(11.0, f.height_px / 36.0);
+  begin_figure(f, cr, font, 0, f.width_px);
+  cairo_set_line_width(cr, 1.0);
+  for (double v : l.x.values) {
+    const double px = std::round(l.px(v)) + 0.5;
+    cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
+    cairo_move_to(cr, px, l.top);
+    cairo_line_to(cr, px, l.bottom);
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
+    text(cr, tick_label(v, l.x.decimals), px, l.bottom + 0.4 * font, 0.5, 0.0);
+  }
+  text(cr, f.x.label, (l.left + l.right) / 2, f.height_px - 0.4 * font, 0.5, 1.0);
+  const double bar = std::min(0.6 * l.row_height, 2.2 * font);
+  for (std::size_t r = 0; r < f.spans.size(); ++r) {
+    const SpanRow& s = f.spans[r];
+    const double y = l.row_y(r), x0 = l.px(std::min(s.lo, s.hi)), x1 = l.px(std::max(s.lo, s.hi));
+    set_rgb(cr, figure_palette()[0]);
+    cairo_rectangle(cr, x0, y - bar / 2, std::max(1.0, x1 - x0), bar);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    text(cr, s.label, l.left - 0.6 * font, y, 1.0, 0.5);
+  }
+  const double dash[] = {font / 2, font / 3};
+  cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+  cairo_set_dash(cr, dash, 2, 0);
+  for (double m : f.marks_x) {
+    cairo_move_to(cr, std::round(l.px(m)) + 0.5, l.top);
+    cairo_line_to(cr, std::round(l.px(m)) + 0.5, l.bottom);
+    cairo_stroke(cr);
+  }
+  cairo_set_dash(cr, nullptr, 0, 0);
+}
+
 void draw(const Figure& f, cairo_t* cr) {
   if (!f.bands.empty()) return draw_range_chart(f, cr);
+  if (!f.spans.empty()) return draw_tornado(f, cr);
   const FrameLayout l = layout_figure(f);
   const double font = std::max(11.0, f.height_px / 36.0);
   const auto& palette = figure_palette();

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "wirewave/figure.h"
 
@@ -75,8 +76,18 @@ FrameLayout layout_figure(const Figure& f) {
   l.y_right = f.has_right_axis() ? axis_ticks(f, f.y_right, false, true) : l.y_left;
   // margins in pixels for the tick labels, axis labels and title, scaled with the font
   const double font = std::max(11.0, f.height_px / 36.0);
-  l.left = 5.5 * font;
-  l.right = f.width_px - (f.has_right_axis() ? 5.5 * font : 1.5 * font);
+  // tick labels as wide as their longest text needs (DejaVu Sans digits: about 0.64 em)
+  auto label_room = [&](const Ticks& t) {
+    std::size_t chars = 0;
+    for (double v : t.values) {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.*f", t.decimals, v);
+      chars = std::max(chars, std::strlen(buf));
+    }
+    return std::max(5.5, 0.64 * static_cast<double>(chars) + 2.4) * font;
+  };
+  l.left = label_room(l.y_left);
+  l.right = f.width_px - (f.has_right_axis() ? label_room(l.y_right) : 1.5 * font);
   l.top = (f.title.empty() ? 1.5 : 3.0) * font;
   l.bottom = f.height_px - 3.6 * font;
   return l;
@@ -101,6 +112,30 @@ BandLayout layout_bands(const Figure& f) {
   l.right = f.width_px - std::min(0.4 * f.width_px, (0.62 * static_cast<double>(value) + 1.5) * font);
   l.top = (f.title.empty() ? 1.0 : 3.0) * font;
   l.row_height = (f.height_px - l.top - 2.6 * font) / static_cast<double>(std::max<std::size_t>(1, f.bands.size()));
+  return l;
+}
+
+SpanLayout layout_spans(const Figure& f) {
+  SpanLayout l;
+  const double font = std::max(11.0, f.height_px / 36.0);
+  double lo = 1e300, hi = -1e300;
+  std::size_t label = 0;
+  for (const auto& r : f.spans) {
+    lo = std::min({lo, r.lo, r.hi});
+    hi = std::max({hi, r.lo, r.hi});
+    label = std::max(label, r.label.size());
+  }
+  for (double m : f.marks_x) {
+    lo = std::min(lo, m);
+    hi = std::max(hi, m);
+  }
+  if (lo > hi) lo = 0, hi = 1;
+  l.x = nice_ticks(lo, hi);
+  l.left = std::min(0.45 * f.width_px, (0.62 * static_cast<double>(label) + 1.5) * font);
+  l.right = f.width_px - 1.5 * font;
+  l.top = (f.title.empty() ? 1.0 : 3.0) * font;
+  l.bottom = f.height_px - 3.6 * font;
+  l.row_height = (l.bottom - l.top) / static_cast<double>(std::max<std::size_t>(1, f.spans.size()));
   return l;
 }
 

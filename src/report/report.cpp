@@ -73,7 +73,7 @@ std::string num(double x, int digits = 4) {
   return o.str();
 }
 
-const char* kStyle = R"(
+const char* const kStyle = R"(
 body{font-family:"DejaVu Sans",sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}
 h1{font-size:1.6em;margin-bottom:.2em}h2{border-bottom:2px solid #0072B2;padding-bottom:.2em;margin-top:2em}
 table{border-collapse:collapse;margin:.8em 0;font-size:.92em}th,td{border:1px solid #ccc;padding:.3em .6em;text-align:left}
@@ -85,10 +85,17 @@ figure{margin:1em 0}figure img{width:100%;border:1px solid #ddd}figcaption{font-
 @media print{h2{page-break-after:avoid}figure{page-break-inside:avoid}}
 )";
 
-void figure_html(std::ostringstream& o, const NamedFigure& f) {
-  o << "<figure><img src=\"" << f.name << ".png\" alt=\"" << html_escape(f.figure.title) << "\"><figcaption>"
-    << html_escape(f.figure.title) << " (<a href=\"" << f.name << ".svg\">SVG</a>)</figcaption></figure>\n";
+}  // namespace
+
+const char* report_css() { return kStyle; }
+
+std::string figure_html(const NamedFigure& f) {
+  return "<figure><img src=\"" + f.name + ".png\" alt=\"" + html_escape(f.figure.title) + "\"><figcaption>" +
+         html_escape(f.figure.title) + " (<a href=\"" + f.name + ".svg\">SVG</a>)</figcaption></figure>\n";
 }
+
+namespace {
+void figure_html(std::ostringstream& o, const NamedFigure& f) { o << figure_html(f); }
 }  // namespace
 
 ReportTiming write_report(const std::string& dir, const Model& m, const Recording& rec,

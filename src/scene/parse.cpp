@@ -30,6 +30,14 @@ std::string join_problems(const std::vector<SceneProblem>& p) {
 }
 }  // namespace
 
+SceneError scene_error(const SourceLoc& loc, const std::string& key, const std::string& message) {
+  SceneProblem p;
+  p.loc = loc;
+  p.key = key;
+  p.message = message;
+  return SceneError({p});
+}
+
 SceneError::SceneError(std::vector<SceneProblem> problems)
     : std::runtime_error(join_problems(problems)), problems_(std::move(problems)) {}
 
@@ -432,7 +440,9 @@ SceneDesc Loader::run(const std::string& text, const std::vector<Override>& over
     for (std::size_t i = 0; i < desc_.pantographs.size(); ++i)
       if (!desc_.locations.count("pantograph[" + std::to_string(i) + "].name"))
         desc_.pantographs[i].name = i == 0 ? "leading" : "p" + std::to_string(i);
+    const std::size_t typed = problems_.size();
     cross_check(desc_, problems_);
+    for (std::size_t i = typed; i < problems_.size(); ++i) problems_[i].consistency = true;
     // the derived defaults, as text
     auto num = [](double x) {
       std::ostringstream o;

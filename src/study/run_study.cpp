@@ -1,0 +1,235 @@
+// Running a study: one worker process per case (a case is independent, and a crash or a
+// diverging run stays in its process), at most `jobs` at a time; results.csv in case order.
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "wirewave/error.h"
+#include "wirewave/output.h"
+#include "wirewave/plots.h"
+#include "wirewave/report.h"
+#include "wirewave/scene.h"
+#include "wirewave/simulate.h"
+#include "wirewave/study.h"
+
+namespace wirewave {
+
+namespace {
+// the statistics of metrics.json, in its order
+const char* const kStatistics[] = {"mean_force_N",         "std_force_N", "stat_max_force_N", "stat_min_force_N",
+                                   "max_force_N",          "min_force_N", "contact_loss_percent",
+                                   "max_support_uplift_m", "window_samples"};
+
+std::string num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
+// one CSV cell, quoted only when it must be (so merged shards come out byte-identical)
+std::string csv_cell(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
+}
+
+std::string case_name(int index) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "case_%04d", index);
+  return buf;
+}
+
+// one case, in the worker: load, build, simulate, evaluate, and the case's own report
+CaseResult run_case(const Study& st, const StudyCase& c, const std::string& dir, bool case_report) {
+  CaseResult r;
+  r.index = c.index;
+  try {
+    std::vector<Override> ov;
+    for (const auto& s : c.sets) ov.push_back(parse_override(s));
+    const SceneDesc scene = load_scene(st.scene_path, ov);
+    const Model m = build_model(scene);
+    const Recording rec = simulate(m, {}, steps_at_positions(m, wire_shape_positions(m)));
+    const auto filtered = filtered_forces(m, rec);
+    const Metrics mt = compute_metrics(m, rec, filtered);
+    if (case_report) write_report(dir + "/cases/" + case_name(c.index), m, rec, filtered, mt);
+    const auto checks = quality_checks(m, mt);
+    for (const auto& p : mt.pantographs) {
+      r.values.push_back(num(p.mean_force_N));
+      r.values.push_back(num(p.std_force_N));
+      r.values.push_back(num(p.stat_max_force_N));
+      r.values.push_back(num(p.stat_min_force_N));
+      r.values.push_back(num(p.max_force_N));
+      r.values.push_back(num(p.min_force_N));
+      r.values.push_back(num(p.contact_loss_percent));
+      r.values.push_back(num(p.max_support_uplift_m));
+      r.values.push_back(std::to_string(p.samples));
+      bool pass = true;
+      for (const auto& q : checks)
+        if (q.pantograph == p.name) pass = pass && q.pass;
+      r.values.push_back(pass ? "pass" : "fail");
+    }
+    r.ok = true;
+  } catch (const SceneError& e) {
+    for (const auto& p : e.problems()) r.message += (r.message.empty() ? "" : "; ") + p.key + ": " + p.message;
+  } catch (const std::exception& e) {
+    r.message = e.what();
+  }
+  return r;
+}
+
+// a result through the worker's pipe: "ok" or "failed", the message, then the cells, one per line
+std::string encode(const CaseResult& r) {
+  std::string o = (r.ok ? "ok\n" : "failed\n");
+  auto line = [&](const std::string& s) {
+    for (char c : s) o += c == '\n' ? ' ' : c;
+    o += '\n';
+  };
+  line(r.message);
+  for (const auto& v : r.values) line(v);
+  return o;
+}
+
+CaseResult decode(int index, const std::string& text) {
+  CaseResult r;
+  r.index = index;
+  std::stringstream ss(text);
+  std::string status;
+  std::getline(ss, status);
+  r.ok = status == "ok";
+  std::getline(ss, r.message);
+  for (std::string l; std::getline(ss, l);) r.values.push_back(l);
+  if (status != "ok" && status != "failed") {
+    r.ok = false;
+    r.message = "the worker ended without a result";
+  }
+  return r;
+}
+
+}  // namespace
+
+std::vector<std::string> results_header(const Study& st) {
+  std::vector<std::string> h = {"case", "status", "message"};
+  for (const auto& p : st.parameters) h.push_back(p.key);
+  for (int i = 0; i < st.pantographs; ++i) {
+    const std::string pre = "p" + std::to_string(i) + "_";
+    for (const char* s : kStatistics) h.push_back(pre + s);
+    h.push_back(pre + "quality");
+  }
+  return h;
+}
+
+std::vector<ResultRow> result_rows(const Study& st, const std::vector<StudyCase>& cases,
+                                   const std::vector<CaseResult>& results) {
+  const std::size_t metrics = results_header(st).size() - 3 - st.parameters.size();
+  std::vector<ResultRow> rows;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const StudyCase& c = cases[k];
+    const CaseResult& r = results[k];
+    ResultRow row;
+    row.index = c.index;
+    row.ok = r.ok;
+    row.message = r.message;
+    row.cells = {std::to_string(c.index), r.ok ? "ok" : "failed", r.message};
+    for (std::size_t p = 0; p < st.parameters.size(); ++p)
+      row.cells.push_back(c.level[p] >= 0 ? st.parameters[p].values[c.level[p]] : st.parameters[p].base_value);
+    for (std::size_t j = 0; j < metrics; ++j) row.cells.push_back(j < r.values.size() ? r.values[j] : "");
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+std::string results_csv(const std::vector<std::string>& header, const std::vector<ResultRow>& rows) {
+  std::string out;
+  auto record = [&](const std::vector<std::string>& cells) {
+    for (std::size_t i = 0; i < cells.size(); ++i) out += (i ? "," : "") + csv_cell(cells[i]);
+    out += "\n";
+  };
+  record(header);
+  for (const auto& r : rows) record(r.cells);
+  return out;
+}
+
+std::vector<CaseResult> run_study(const Study& st, const std::vector<StudyCase>& cases, const std::string& dir,
+                                  const StudyRun& run) {
+  std::vector<CaseResult> results(cases.size());
+  struct Worker {
+    std::size_t slot = 0;  // index into cases
+    int fd = -1;           // read end of its result pipe
+    std::string text;      // what it wrote so far
+  };
+  std::map<pid_t, Worker> running;
+  std::size_t next = 0;
+  int done = 0, failed = 0;
+  const int jobs = std::max(1, run.jobs);
+  while (next < cases.size() || !running.empty()) {
+    // start workers up to the job limit
+    while (next < cases.size() && static_cast<int>(running.size()) < jobs) {
+      int fds[2];
+      if (::pipe(fds) != 0) throw std::runtime_error(std::string("cannot start a worker: ") + std::strerror(errno));
+      std::fflush(nullptr);
+      const pid_t pid = ::fork();
+      if (pid < 0) throw std::runtime_error(std::string("cannot start a worker: ") + std::strerror(errno));
+      if (pid == 0) {
+        // the worker: its result through the pipe, then out without running the parent's exit handlers
+        ::close(fds[0]);
+        const std::string text = encode(run_case(st, cases[next], dir, run.case_reports));
+        std::size_t off = 0;
+        while (off < text.size()) {
+          const ssize_t n = ::write(fds[1], text.data() + off, text.size() - off);
+          if (n <= 0 && errno != EINTR) break;
+          if (n > 0) off += static_cast<std::size_t>(n);
+        }
+        ::close(fds[1]);
+        ::_exit(0);
+      }
+      ::close(fds[1]);
+      running[pid] = Worker{next, fds[0], {}};
+      ++next;
+    }
+    // read whatever the workers wrote; a closed pipe means the worker is done
+    std::vector<pollfd> polls;
+    for (const auto& [pid, w] : running) polls.push_back({w.fd, POLLIN, 0});
+    if (::poll(polls.data(), polls.size(), -1) < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(std::string("lost the workers: ") + std::strerror(errno));
+    }
+    for (const pollfd& pf : polls) {
+      if (!(pf.revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      auto it = std::find_if(running.begin(), running.end(), [&](const auto& kv) { return kv.second.fd == pf.fd; });
+      char buf[4096];
+      const ssize_t n = ::read(pf.fd, buf, sizeof buf);
+      if (n > 0) {
+        it->second.text.append(buf, static_cast<std::size_t>(n));
+        continue;
+      }
+      if (n < 0 && errno == EINTR) continue;
+      // end of the result: reap the worker
+      int status = 0;
+      while (::waitpid(it->first, &status, 0) < 0 && errno == EINTR) {
+      }
+      ::close(pf.fd);
+      CaseResult r = decode(cases[it->second.slot].index, it->second.text);
+      if (WIFSIGNALED(status)) {
+        r.ok = false;
+        r.message = "the worker died (signal " + std::to_string(WTERMSIG(status)) + ")";
+      }
+      failed += r.ok ? 0 : 1;
+      results[it->second.slot] = std::move(r);
+      running.erase(it);
+      ++done;
+      if (run.progress) run.progress(done, failed, static_cast<int>(cases.size()));
+    }
+  }
+  return results;
+}
+
+}  // namespace wirewave

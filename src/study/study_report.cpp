@@ -1,0 +1,316 @@
+// The study report, from the study and its results.csv alone (so a merged study reports the
+// same way as one run on one machine): sensitivity ranking, every metric against every
+// parameter, the verdict and contact loss per case with a link to its full report.
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "wirewave/figure.h"
+#include "wirewave/output.h"
+#include "wirewave/report.h"
+#include "wirewave/study.h"
+#include "wirewave/version.h"
+
+namespace wirewave {
+
+namespace fs = std::filesystem;
+
+namespace {
+// split one CSV record (quotes as results_csv writes them)
+std::vector<std::string> parse_record(const std::string& line) {
+  std::vector<std::string> cells(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cells.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cells.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      cells.emplace_back();
+    } else {
+      cells.back() += c;
+    }
+  }
+  return cells;
+}
+
+bool number(const std::string& s, double* out) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  *out = std::strtod(s.c_str(), &end);
+  return *end == '\0' && std::isfinite(*out);
+}
+
+std::string fmt(double x, int digits = 4) {
+  std::ostringstream o;
+  o.precision(digits);
+  o << x;
+  return o.str();
+}
+
+std::string case_dir(int index) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "cases/case_%04d", index);
+  return buf;
+}
+
+// the columns of one parameter and one statistic, and which rows show that parameter alone
+struct Columns {
+  const std::vector<std::string>& header;
+  int of(const std::string& name) const {
+    const auto it = std::find(header.begin(), header.end(), name);
+    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
+  }
+};
+
+// rows on a parameter's line: all of them for a grid; for one at a time, those with every other
+// parameter at its base value
+std::vector<const ResultRow*> rows_of(const Study& st, std::size_t p, const std::vector<ResultRow>& rows) {
+  std::vector<const ResultRow*> out;
+  for (const auto& r : rows) {
+    if (!r.ok) continue;
+    bool on_line = true;
+    if (st.design == "one_at_a_time")
+      for (std::size_t q = 0; q < st.parameters.size(); ++q)
+        if (q != p && r.cells[3 + q] != st.parameters[q].base_value) on_line = false;
+    if (on_line) out.push_back(&r);
+  }
+  return out;
+}
+
+// x of a parameter value: the number itself, or its position in the list for non-numbers
+struct ParameterAxis {
+  bool numeric = true;
+  std::vector<std::string> order;  // the values in list order (the base value added if apart)
+  double x(const std::string& v) const {
+    double d = 0;
+    if (numeric && number(v, &d)) return d;
+    return static_cast<double>(std::find(order.begin(), order.end(), v) - order.begin());
+  }
+};
+
+ParameterAxis axis_of(const StudyParameter& p) {
+  ParameterAxis a;
+  a.order = p.values;
+  if (!p.base_value.empty() && std::find(a.order.begin(), a.order.end(), p.base_value) == a.order.end())
+    a.order.push_back(p.base_value);
+  double d = 0;
+  for (const auto& v : a.order) a.numeric = a.numeric && number(v, &d);
+  return a;
+}
+
+// the mean of a statistic over the rows at each value of the parameter (marginal means)
+std::map<std::string, double> marginal(const std::vector<const ResultRow*>& rows, int param_col, int stat_col) {
+  std::map<std::string, std::pair<double, int>> acc;
+  for (const auto* r : rows) {
+    double v = 0;
+    if (!number(r->cells[stat_col], &v)) continue;
+    auto& a = acc[r->cells[param_col]];
+    a.first += v;
+    a.second += 1;
+  }
+  std::map<std::string, double> out;
+  for (const auto& [k, a] : acc) out[k] = a.first / a.second;
+  return out;
+}
+}  // namespace
+
+std::vector<ResultRow> read_results_csv(const std::string& path, std::vector<std::string>* header) {
+  std::ifstream in(path);
+  if (!in) throw scene_error({path, 0, 0}, "results.csv", "missing (expected the output folder of `wirewave sweep`)");
+  std::string line;
+  std::getline(in, line);
+  *header = parse_record(line);
+  if (header->size() < 3 || (*header)[0] != "case")
+    throw scene_error({path, 1, 1}, "header", "not a results.csv header (case,status,message,...)");
+  std::vector<ResultRow> rows;
+  for (int n = 2; std::getline(in, line); ++n) {
+    ResultRow r;
+    r.cells = parse_record(line);
+    double idx = 0;
+    if (r.cells.size() != header->size() || !number(r.cells[0], &idx))
+      throw scene_error({path, n, 1}, "row", std::to_string(r.cells.size()) + " cells (the header has " +
+                                                 std::to_string(header->size()) + ")");
+    r.index = static_cast<int>(idx);
+    r.ok = r.cells[1] == "ok";
+    r.message = r.cells[2];
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+void write_study_report(const std::string& dir, const Study& st, const std::vector<std::string>& header,
+                        const std::vector<ResultRow>& rows) {
+  const Columns col{header};
+  std::vector<NamedFigure> sensitivity, against;
+  const std::size_t np = st.parameters.size();
+  int failed = 0;
+  for (const auto& r : rows) failed += r.ok ? 0 : 1;
+
+  // sensitivity: per pantograph, the change of sd and Fm over each parameter's range, largest first
+  for (int i = 0; i < st.pantographs && np > 0; ++i) {
+    const std::string pre = "p" + std::to_string(i) + "_";
+    for (const auto& [stat, what] : {std::pair<std::string, std::string>{"std_force_N", "standard deviation sd"},
+                                     {"mean_force_N", "mean contact force Fm"}}) {
+      const int sc = col.of(pre + stat);
+      Figure f;
+      f.title = "Sensitivity of " + what + " of pantograph " + std::to_string(i) + " (range over each parameter)";
+      f.x.label = what + " [N]";
+      std::vector<std::pair<double, SpanRow>> bars;
+      for (std::size_t p = 0; p < np; ++p) {
+        const auto m = marginal(rows_of(st, p, rows), static_cast<int>(3 + p), sc);
+        if (m.empty()) continue;
+        double lo = 1e300, hi = -1e300;
+        for (const auto& [k, v] : m) lo = std::min(lo, v), hi = std::max(hi, v);
+        bars.push_back({hi - lo, {st.parameters[p].key + " (change " + fmt(hi - lo, 3) + " N)", lo, hi}});
+      }
+      std::stable_sort(bars.begin(), bars.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+      for (const auto& b : bars) f.spans.push_back(b.second);
+      // the base line: the base case (one at a time) or the mean of every case (grid)
+      double base = 0, n = 0;
+      for (const auto& r : rows) {
+        double v = 0;
+        if (!r.ok || !number(r.cells[sc], &v)) continue;
+        if (st.design == "one_at_a_time" && r.index != 0) continue;
+        base += v;
+        n += 1;
+      }
+      if (n > 0) f.marks_x = {base / n};
+      f.height_px = 110 + 46 * static_cast<int>(f.spans.size());
+      if (!f.spans.empty()) sensitivity.push_back({"sensitivity_p" + std::to_string(i) + "_" + stat, f});
+    }
+  }
+  // every metric against every parameter
+  for (std::size_t p = 0; p < np; ++p) {
+    const auto line = rows_of(st, p, rows);
+    const ParameterAxis ax = axis_of(st.parameters[p]);
+    const std::string key = st.parameters[p].key;
+    const std::string xlabel = ax.numeric ? key : key + " (value number, see the case table)";
+    auto series = [&](const std::string& name, const std::string& label, bool right, int color) {
+      Series s;
+      s.label = label;
+      s.right_axis = right;
+      s.color = color;
+      const auto m = marginal(line, static_cast<int>(3 + p), col.of(name));
+      std::vector<std::pair<double, double>> xy;
+      for (const auto& [v, y] : m) xy.push_back({ax.x(v), y});
+      std::sort(xy.begin(), xy.end());
+      for (const auto& [x, y] : xy) {
+        s.x.push_back(x);
+        s.y.push_back(y);
+      }
+      return s;
+    };
+    for (int i = 0; i < st.pantographs; ++i) {
+      const std::string pre = "p" + std::to_string(i) + "_", who = "pantograph " + std::to_string(i);
+      Figure a;
+      a.title = "Fm and sd of " + who + " against " + key;
+      a.x.label = xlabel;
+      a.y_left.label = "mean contact force Fm [N]";
+      a.y_right.label = "standard deviation sd [N]";
+      a.series = {series(pre + "mean_force_N", "Fm", false, 0), series(pre + "std_force_N", "sd", true, 1)};
+      for (auto& s : a.series) {
+        Series dots = s;
+        dots.kind = Series::Kind::Markers;
+        dots.label = "";
+        a.series.push_back(dots);
+      }
+      against.push_back({"p" + std::to_string(i) + "_fm_sd_vs_" + std::to_string(p), a});
+      Figure b;
+      b.title = "Extremes and contact loss of " + who + " against " + key;
+      b.x.label = xlabel;
+      b.y_left.label = "contact force [N]";
+      b.y_right.label = "contact loss [%]";
+      b.series = {series(pre + "max_force_N", "max", false, 3), series(pre + "min_force_N", "min", false, 2),
+                  series(pre + "contact_loss_percent", "contact loss", true, 5)};
+      against.push_back({"p" + std::to_string(i) + "_extremes_vs_" + std::to_string(p), b});
+    }
+  }
+
+  std::ostringstream o;
+  o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << html_escape(st.name)
+    << " - wirewave study</title><style>" << report_css() << "</style></head><body>\n<h1>" << html_escape(st.name)
+    << "</h1>\n<p>" << html_escape(st.description) << "</p>\n";
+  o << "<section id=\"study\"><h2>The study</h2><table><tr><th>base scene</th><td>" << html_escape(st.scene_path)
+    << "</td></tr><tr><th>base overrides</th><td>";
+  for (const auto& s : st.sets) o << "<span class=\"mark\">" << html_escape(s) << "</span> ";
+  o << "</td></tr><tr><th>design</th><td>"
+    << (st.design == "grid" ? "full grid (every combination)" : "one parameter at a time around the base")
+    << "</td></tr><tr><th>cases</th><td>" << rows.size() << " (" << failed << " failed)</td></tr></table>\n<table>"
+    << "<tr><th>parameter</th><th>base value</th><th>values</th></tr>\n";
+  for (const auto& p : st.parameters) {
+    o << "<tr><td class=\"mark\">" << html_escape(p.key) << "</td><td>" << html_escape(p.base_value) << "</td><td>";
+    for (std::size_t j = 0; j < p.values.size(); ++j) o << (j ? ", " : "") << html_escape(p.values[j]);
+    o << "</td></tr>\n";
+  }
+  o << "</table></section>\n<section id=\"sensitivity\"><h2>Sensitivity ranking</h2><p>Each bar spans the "
+       "statistic's values over the parameter's range"
+    << (st.design == "grid" ? " (means over the other parameters)" : " (the others at their base values)")
+    << "; the dashed line is the " << (st.design == "grid" ? "mean of every case" : "base case")
+    << ". Largest change first.</p>\n";
+  for (const auto& f : sensitivity) o << figure_html(f);
+  o << "</section>\n<section id=\"against\"><h2>Every metric against every parameter</h2>\n";
+  for (const auto& f : against) o << figure_html(f);
+  o << "</section>\n";
+  // the cases
+  o << "<section id=\"cases\"><h2>Cases</h2><p>Verdict: the quality checks of the configuration report (mean "
+       "force limit for AC lines, sd <= 0.3 Fm, Fm - 3 sd > 0, no contact loss; reference/data.md section "
+       "5).</p><table id=\"cases-table\"><tr><th>case</th>";
+  for (const auto& p : st.parameters) o << "<th class=\"mark\">" << html_escape(p.key) << "</th>";
+  for (int i = 0; i < st.pantographs; ++i)
+    o << "<th>p" << i << " Fm [N]</th><th>p" << i << " sd [N]</th><th>p" << i << " max [N]</th><th>p" << i
+      << " min [N]</th><th>p" << i << " loss [%]</th><th>p" << i << " verdict</th>";
+  o << "<th>report</th></tr>\n";
+  for (const auto& r : rows) {
+    o << "<tr><td class=\"n\">" << r.index << "</td>";
+    for (std::size_t p = 0; p < np; ++p) o << "<td>" << html_escape(r.cells[3 + p]) << "</td>";
+    if (!r.ok) {
+      o << "<td colspan=\"" << 6 * st.pantographs << "\" class=\"bad\">failed: " << html_escape(r.message)
+        << "</td><td></td></tr>\n";
+      continue;
+    }
+    for (int i = 0; i < st.pantographs; ++i) {
+      const std::string pre = "p" + std::to_string(i) + "_";
+      for (const char* s : {"mean_force_N", "std_force_N", "max_force_N", "min_force_N", "contact_loss_percent"}) {
+        double v = 0;
+        const int c = col.of(pre + s);
+        o << "<td class=\"n\">" << (c >= 0 && number(r.cells[c], &v) ? fmt(v) : "") << "</td>";
+      }
+      const int q = col.of(pre + "quality");
+      const bool pass = q >= 0 && r.cells[q] == "pass";
+      o << "<td class=\"" << (pass ? "ok\">pass" : "bad\">fail") << "</td>";
+    }
+    const std::string report = case_dir(r.index) + "/index.html";
+    o << "<td>" << (fs::exists(dir + "/" + report) ? "<a href=\"" + report + "\">report</a>" : "") << "</td></tr>\n";
+  }
+  o << "</table><p>Data: <a href=\"results.csv\">results.csv</a>, <a href=\"study.toml\">study.toml</a>.</p>"
+       "</section>\n";
+  const std::time_t now = std::time(nullptr);
+  char date[64];
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+  o << "<section id=\"run\"><h2>Run facts</h2><table><tr><th>wirewave</th><td>" << version() << " (" << git_commit()
+    << ")</td></tr><tr><th>study file</th><td>" << html_escape(st.source_path) << "</td></tr><tr><th>date</th><td>"
+    << date << "</td></tr></table></section>\n</body></html>\n";
+
+  write_text_file(dir + "/index.html", o.str());
+  for (const auto* group : {&sensitivity, &against})
+    for (const auto& f : *group) {
+      write_figure_png(f.figure, dir + "/" + f.name + ".png");
+      write_figure_svg(f.figure, dir + "/" + f.name + ".svg");
+    }
+}
+
+}  // namespace wirewave

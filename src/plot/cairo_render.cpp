@@ -40,6 +40,36 @@ std::string value_text(double v) {
   return buf;
 }
 
+// vertical grid lines at the x ticks, labelled under the plot area
+template <typename Px>
+void x_grid(cairo_t* cr, const Ticks& t, Px px_of, double top, double bottom, double font) {
+  cairo_set_line_width(cr, 1.0);
+  for (double v : t.values) {
+    const double px = std::round(px_of(v)) + 0.5;
+    cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
+    cairo_move_to(cr, px, top);
+    cairo_line_to(cr, px, bottom);
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
+    text(cr, tick_label(v, t.decimals), px, bottom + 0.4 * font, 0.5, 0.0);
+  }
+}
+
+// dashed vertical lines at the marks (window ends, Fm +/- 3 sd, a base value)
+template <typename Px>
+void dashed_marks(cairo_t* cr, const std::vector<double>& marks, Px px_of, double top, double bottom, double font) {
+  const double dash[] = {font / 2, font / 3};
+  cairo_set_source_rgb(cr, 0.45, 0.45, 0.45);
+  cairo_set_line_width(cr, 1.0);
+  cairo_set_dash(cr, dash, 2, 0);
+  for (double m : marks) {
+    cairo_move_to(cr, std::round(px_of(m)) + 0.5, top);
+    cairo_line_to(cr, std::round(px_of(m)) + 0.5, bottom);
+    cairo_stroke(cr);
+  }
+  cairo_set_dash(cr, nullptr, 0, 0);
+}
+
 // white background, the font, and the title centred over [left, right]
 void begin_figure(const Figure& f, cairo_t* cr, double font, double left, double right) {
   cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
@@ -106,16 +136,7 @@ void draw_tornado(const Figure& f, cairo_t* cr) {
   const SpanLayout l = layout_spans(f);
   const double font = std::max(11.0, f.height_px / 36.0);
   begin_figure(f, cr, font, 0, f.width_px);
-  cairo_set_line_width(cr, 1.0);
-  for (double v : l.x.values) {
-    const double px = std::round(l.px(v)) + 0.5;
-    cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
-    cairo_move_to(cr, px, l.top);
-    cairo_line_to(cr, px, l.bottom);
-    cairo_stroke(cr);
-    cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
-    text(cr, tick_label(v, l.x.decimals), px, l.bottom + 0.4 * font, 0.5, 0.0);
-  }
+  x_grid(cr, l.x, [&](double v) { return l.px(v); }, l.top, l.bottom, font);
   text(cr, f.x.label, (l.left + l.right) / 2, f.height_px - 0.4 * font, 0.5, 1.0);
   const double bar = std::min(0.6 * l.row_height, 2.2 * font);
   for (std::size_t r = 0; r < f.spans.size(); ++r) {
@@ -127,15 +148,7 @@ void draw_tornado(const Figure& f, cairo_t* cr) {
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
     text(cr, s.label, l.left - 0.6 * font, y, 1.0, 0.5);
   }
-  const double dash[] = {font / 2, font / 3};
-  cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
-  cairo_set_dash(cr, dash, 2, 0);
-  for (double m : f.marks_x) {
-    cairo_move_to(cr, std::round(l.px(m)) + 0.5, l.top);
-    cairo_line_to(cr, std::round(l.px(m)) + 0.5, l.bottom);
-    cairo_stroke(cr);
-  }
-  cairo_set_dash(cr, nullptr, 0, 0);
+  dashed_marks(cr, f.marks_x, [&](double v) { return l.px(v); }, l.top, l.bottom, font);
 }
 
 void draw(const Figure& f, cairo_t* cr) {
@@ -146,16 +159,8 @@ void draw(const Figure& f, cairo_t* cr) {
   const auto& palette = figure_palette();
   begin_figure(f, cr, font, l.left, l.right);
   // grid and tick labels
+  x_grid(cr, l.x, [&](double v) { return l.px_x(v); }, l.top, l.bottom, font);
   cairo_set_line_width(cr, 1.0);
-  for (double v : l.x.values) {
-    const double px = std::round(l.px_x(v)) + 0.5;
-    cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
-    cairo_move_to(cr, px, l.top);
-    cairo_line_to(cr, px, l.bottom);
-    cairo_stroke(cr);
-    cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
-    text(cr, tick_label(v, l.x.decimals), px, l.bottom + 0.4 * font, 0.5, 0.0);
-  }
   for (double v : l.y_left.values) {
     const double py = std::round(l.px_y(v)) + 0.5;
     cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
@@ -182,16 +187,7 @@ void draw(const Figure& f, cairo_t* cr) {
   cairo_save(cr);
   cairo_rectangle(cr, l.left, l.top, l.right - l.left, l.bottom - l.top);
   cairo_clip(cr);
-  const double dash[] = {font / 2, font / 3};
-  cairo_set_source_rgb(cr, 0.45, 0.45, 0.45);
-  cairo_set_line_width(cr, 1.0);
-  cairo_set_dash(cr, dash, 2, 0);
-  for (double mx : f.marks_x) {
-    cairo_move_to(cr, std::round(l.px_x(mx)) + 0.5, l.top);
-    cairo_line_to(cr, std::round(l.px_x(mx)) + 0.5, l.bottom);
-    cairo_stroke(cr);
-  }
-  cairo_set_dash(cr, nullptr, 0, 0);
+  dashed_marks(cr, f.marks_x, [&](double v) { return l.px_x(v); }, l.top, l.bottom, font);
   int next = 0;
   std::vector<unsigned> colors;
   for (const auto& s : f.series) {

@@ -20,6 +20,10 @@ find_package(Catch2 2 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+# OSMesa alone provides the GL symbols: linking libGL too makes glGetString return NULL
+# (rendering-notes.md), so never OpenGL::GL
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 # warnings and sanitizers apply to every target of this project
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wfloat-conversion)
@@ -68,6 +72,7 @@ add_library(wirewave_lib
   src/metrics/validation.cpp
   src/io/output.cpp
   src/io/read_simulation.cpp
+  src/io/png.cpp
   src/study/study.cpp
   src/study/run_study.cpp
   src/study/study_report.cpp
@@ -79,7 +84,7 @@ add_library(wirewave_lib
 )
 set_target_properties(wirewave_lib PROPERTIES OUTPUT_NAME wirewave)
 target_include_directories(wirewave_lib PUBLIC include)
-target_link_libraries(wirewave_lib PUBLIC tomlplusplus::tomlplusplus PRIVATE Eigen3::Eigen PkgConfig::CAIRO)
+target_link_libraries(wirewave_lib PUBLIC tomlplusplus::tomlplusplus PRIVATE Eigen3::Eigen PkgConfig::CAIRO PkgConfig::PNG PkgConfig::OSMESA)
 target_compile_definitions(wirewave_lib PUBLIC
   WIREWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 

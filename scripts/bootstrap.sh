@@ -6,7 +6,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(cmake ninja-build g++ pkg-config libeigen3-dev libcli11-dev catch2 libtomlplusplus-dev libcairo2-dev
+packages=(cmake ninja-build g++ pkg-config libeigen3-dev libcli11-dev catch2 libtomlplusplus-dev libcairo2-dev libpng-dev
+          libosmesa6-dev ffmpeg
           fonts-dejavu-core)
 missing=()
 for p in "${packages[@]}"; do

@@ -1,5 +1,5 @@
 // The Cairo back-end of the figure layer: one style for every figure (DejaVu Sans, light grid,
-// the Okabe-Ito palette), PNG through Cairo's image surface, SVG through its SVG surface.
+// the Okabe-Ito palette), PNG through our libpng writer from Cairo's image surface, SVG through its SVG surface.
 #include <cairo-svg.h>
 #include <cairo.h>
 
@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "wirewave/figure.h"
+#include "wirewave/png.h"
 
 namespace wirewave {
 
@@ -276,10 +277,10 @@ std::string figure_png(const Figure& f) {
   cairo_t* cr = cairo_create(surface);
   draw(f, cr);
   cairo_destroy(cr);
-  std::string bytes;
-  const cairo_status_t st = cairo_surface_write_to_png_stream(surface, append_bytes, &bytes);
+  cairo_surface_flush(surface);
+  const std::string bytes = encode_png(cairo_image_surface_get_data(surface), f.width_px, f.height_px,
+                                       cairo_image_surface_get_stride(surface));
   cairo_surface_destroy(surface);
-  if (st != CAIRO_STATUS_SUCCESS) throw std::runtime_error(std::string("cannot draw a figure: ") + cairo_status_to_string(st));
   return bytes;
 }
 

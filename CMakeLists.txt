@@ -73,6 +73,10 @@ add_library(wirewave_lib
   src/io/output.cpp
   src/io/read_simulation.cpp
   src/io/png.cpp
+  src/render/frames.cpp
+  src/render/draw_list.cpp
+  src/render/gl_backend.cpp
+  src/render/video.cpp
   src/study/study.cpp
   src/study/run_study.cpp
   src/study/study_report.cpp
@@ -100,6 +104,7 @@ add_executable(wirewave
   src/cli/cmd_plot.cpp
   src/cli/cmd_report.cpp
   src/cli/cmd_sweep.cpp
+  src/cli/cmd_render.cpp
 )
 target_link_libraries(wirewave PRIVATE wirewave_lib CLI11::CLI11)
 
@@ -123,6 +128,7 @@ add_executable(wirewave_tests
   tests/cli/test_cli.cpp
   tests/cli/test_browser.cpp
   tests/cli/test_sweep.cpp
+  tests/render/test_render.cpp
 )
 target_include_directories(wirewave_tests PRIVATE src)
 target_link_libraries(wirewave_tests PRIVATE wirewave_lib Catch2::Catch2 Eigen3::Eigen PkgConfig::CAIRO)

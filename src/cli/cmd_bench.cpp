@@ -2,11 +2,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+
+#include <unistd.h>
 
 #include "common.h"
 #include "subcommands.h"
 #include "wirewave/metrics.h"
+#include "wirewave/png.h"
+#include "wirewave/render.h"
 #include "wirewave/simulate.h"
 
 namespace wirewave::cli {
@@ -14,13 +19,68 @@ namespace wirewave::cli {
 namespace {
 struct BenchArgs : SceneArgs {
   int repeat = 5;
+  bool render = false;
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// the renderer: frames per second at the scene's frame size for each view (draw list, 4x MSAA
+// draw, read-back, HUD, PNG encode and write), then a 10 s, 30 fps MP4 (simulation excluded)
+int bench_render(const BenchArgs& args) {
+  const SceneDesc scene = load(args);
+  const Model m = build_model(scene);
+  const double fps = 30.0;
+  const Recording rec = simulate(m, {}, frame_field_steps(m, fps));
+  const auto frames = frame_states(m, rec, fps);
+  const LineGeometry line = line_geometry(m, rec.field_x_m);
+  RenderOptions o;
+  o.width_px = scene.render.width_px;
+  o.height_px = scene.render.height_px;
+  o.vertical_exaggeration = scene.render.vertical_exaggeration;
+  o.speed_kmh = scene.run.speed_kmh;
+  o.scene_name = scene.name;
+  FrameRenderer renderer(o.width_px, o.height_px);
+  std::printf("renderer                 %s, %d x %d, 4x MSAA\n", renderer.gl_description().c_str(), o.width_px,
+              o.height_px);
+  const std::string tmp = "/tmp/wirewave-bench-" + std::to_string(::getpid());
+  std::filesystem::create_directories(tmp);
+  const std::size_t n = std::min<std::size_t>(frames.size(), 90);
+  for (View v : {View::Follow, View::Overview, View::Perspective}) {
+    o.view = v;
+    double t_list = 0, t_draw = 0, t_png = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      auto t0 = std::chrono::steady_clock::now();
+      const DrawList dl = build_draw_list(line, frames[k], o);
+      t_list += seconds_since(t0);
+      t0 = std::chrono::steady_clock::now();
+      const auto& px = renderer.render(dl);
+      t_draw += seconds_since(t0);
+      t0 = std::chrono::steady_clock::now();
+      write_png(tmp + "/frame.png", px.data(), o.width_px, o.height_px, o.width_px * 4);
+      t_png += seconds_since(t0);
+    }
+    const double total = t_list + t_draw + t_png;
+    std::printf("%-12s %zu frames: %.1f frames/s (draw list %.1f ms, GL + read-back + HUD %.1f ms, PNG %.1f ms)\n",
+                view_name(v), n, static_cast<double>(n) / total, 1e3 * t_list / n, 1e3 * t_draw / n, 1e3 * t_png / n);
+  }
+  if (ffmpeg_available()) {
+    // 300 frames: 10 s at 30 fps (the run's own frames, repeated from the start if it is shorter)
+    o.view = View::Follow;
+    const auto t0 = std::chrono::steady_clock::now();
+    VideoWriter video(tmp + "/video.mp4", o.width_px, o.height_px, fps);
+    for (std::size_t k = 0; k < 300; ++k) video.add(renderer.render(build_draw_list(line, frames[k % frames.size()], o)));
+    video.close();
+    std::printf("MP4 of 10 s at 30 fps     %.2f s (%zu bytes)\n", seconds_since(t0),
+                static_cast<std::size_t>(std::filesystem::file_size(tmp + "/video.mp4")));
+  }
+  std::filesystem::remove_all(tmp);
+  return 0;
+}
+
 int bench(const BenchArgs& args) {
+  if (args.render) return bench_render(args);
   const SceneDesc scene = load(args);
   std::vector<double> t_static, t_run;
   double rtf_best = 0;
@@ -71,6 +131,7 @@ void register_bench(CLI::App& app, std::function<int()>& run) {
   auto* sub = app.add_subcommand("bench", "time the static stiffness and the dynamic run of a scene");
   add_scene_args(sub, *args, false);
   sub->add_option("-n,--repeat", args->repeat, "repetitions (the median is reported)")->check(CLI::Range(1, 1000));
+  sub->add_flag("--render", args->render, "time the renderer instead: frames per second per view, and a 10 s MP4");
   sub->callback([&run, args] { run = [args] { return guarded([&] { return bench(*args); }); }; });
 }
 

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   wirewave::cli::register_plot(app, run);
   wirewave::cli::register_report(app, run);
   wirewave::cli::register_sweep(app, run);
+  wirewave::cli::register_render(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

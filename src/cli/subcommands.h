@@ -12,4 +12,5 @@ void register_validate(CLI::App& app, std::function<int()>& run);
 void register_plot(CLI::App& app, std::function<int()>& run);
 void register_report(CLI::App& app, std::function<int()>& run);
 void register_sweep(CLI::App& app, std::function<int()>& run);
+void register_render(CLI::App& app, std::function<int()>& run);
 }  // namespace wirewave::cli

@@ -359,7 +359,12 @@ Recording run_fe(const Model& m, const ProgressFn& progress, const std::vector<l
     for (std::size_t st = 0; st < rec.field_x_m.size(); ++st) {
       w.contact_m.push_back(u[st * static_cast<std::size_t>(B) + CW_W]);
       w.messenger_m.push_back(u[st * static_cast<std::size_t>(B) + MW_W]);
+      if (B == 6) w.stitch_m.push_back(u[st * static_cast<std::size_t>(B) + SW_W]);
     }
+    for (std::size_t d = 0; d < droppers.size(); ++d)
+      w.dropper_force_N.push_back(slack[d] ? 0.0
+                                           : droppers[d].static_tension_N +
+                                                 droppers[d].stiffness_N_m * dropper_vector(droppers[d], B).dot(u));
     rec.fields.push_back(std::move(w));
   };
 

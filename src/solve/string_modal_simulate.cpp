@@ -148,6 +148,7 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
       w.contact_m.push_back(dot(cw.q, shape));
       if (Nm == N) w.messenger_m.push_back(dot(mw.q, shape));
     }
+    for (std::size_t d = 0; d < nd; ++d) w.dropper_force_N.push_back(slack[d] ? 0.0 : sm.droppers[d].static_tension_N + dn[d]);
     rec.fields.push_back(std::move(w));
   };
   run_time_loop(

@@ -1,0 +1,167 @@
+#pragma once
+// Off-screen frames of a run. Three stages, one way: the recorded run gives the state at each
+// frame time (FrameState, interpolated to t_k = k / fps exactly); the state and the line's
+// geometry give a DrawList (triangles in pixels, the HUD, where things landed; no GL); the
+// OSMesa back-end draws it (4x multisample, BGRA read-back) with the HUD drawn by Cairo over it.
+#include <array>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "wirewave/model.h"
+#include "wirewave/recording.h"
+
+namespace wirewave {
+
+/// What a frame looks at.
+enum class View {
+  Follow,       ///< side elevation centred on the leading pantograph, a few spans wide
+  Overview,     ///< side elevation of the whole evaluation section
+  Perspective,  ///< 3-D view along the track from behind the leading pantograph
+};
+/// "follow", "overview", "perspective" (throws std::invalid_argument otherwise).
+View parse_view(const std::string& name);
+const char* view_name(View v);
+
+/// One pantograph at one instant.
+struct PantographState {
+  std::string name;
+  double position_m = 0;           ///< along the line
+  double head_displacement_m = 0;  ///< head height above the wire's static height
+  double contact_force_N = 0;      ///< raw
+};
+
+/// Everything a frame shows, at one instant; fields on the stations of Recording::field_x_m.
+struct FrameState {
+  double time_s = 0;
+  std::vector<double> contact_m, messenger_m, stitch_m;  ///< uplift (messenger/stitch may be empty)
+  std::vector<double> dropper_force_N;                   ///< per dropper, 0 when slack (may be empty)
+  std::vector<PantographState> pantographs;
+};
+
+/// Number of frames of a run at `fps`: t_k = k / fps for every t_k within the run.
+long frame_count(const Model& model, double fps);
+
+/// The steps whose wire field the frames need: the two around every frame time.
+std::vector<long> frame_field_steps(const Model& model, double fps);
+
+/// The frames' states at t_k = k / fps exactly: the wire field interpolated in time between the
+/// two recorded steps around t_k, the pantographs between the two samples around it.
+std::vector<FrameState> frame_states(const Model& model, const Recording& rec, double fps);
+
+/// The line at rest, as the frames draw it: stations, static heights, droppers, supports.
+struct LineGeometry {
+  std::vector<double> x_m;                        ///< stations (Recording::field_x_m)
+  std::vector<double> contact_z_m, messenger_z_m;  ///< static heights at the stations [m]
+  std::vector<double> stitch_z_m;                  ///< stitch-wire height (NaN where there is none)
+  std::vector<double> support_x_m;                 ///< every support
+  double encumbrance_m = 1.2;
+  struct Dropper {
+    double x_m = 0;
+    int station = 0;
+    bool on_stitch = false;
+    double static_tension_N = 0;  ///< 0 when the model does not compute it
+  };
+  std::vector<Dropper> droppers;
+  double window_start_m = 0, window_end_m = 0, span_m = 60;
+};
+/// From the model's form-finding (fe) or the design profile: contact wire at its presag, the
+/// messenger on a parabola between its supports carrying the line's weight.
+LineGeometry line_geometry(const Model& model, const std::vector<double>& stations_m);
+
+/// How a frame is drawn.
+struct RenderOptions {
+  View view = View::Follow;
+  int width_px = 1280, height_px = 720;
+  double vertical_exaggeration = 50;  ///< displacements magnified this much (shown on the frame)
+  double speed_kmh = 0;
+  std::string scene_name;
+  double gauge_max_N = 300;  ///< the force gauges' full scale
+};
+
+/// The colours a frame uses (0xRRGGBB), so tests can look for them.
+namespace frame_colour {
+inline constexpr std::uint32_t kBackground = 0xF5F7FA, kContactWire = 0xB35A00, kMessenger = 0x1F4E8C,
+                               kStitch = 0x3C8DD6, kDropperSlack = 0xE6007E, kDropperLow = 0xE69F00,
+                               kDropperStatic = 0x6E6E6E, kDropperHigh = 0x009E73, kHead = 0xCC0066,
+                               kFrame = 0x4A4A4A, kRoof = 0x3A3F47, kMast = 0x8C8C8C, kGround = 0xD9DDE2,
+                               kHudGauge = 0x0072B2, kHudLoss = 0xD55E00;
+}
+
+/// Vertex of the draw list: pixel position (top-down), depth 0 (front) .. 1, colour.
+struct DrawVertex {
+  float x = 0, y = 0, z = 0;
+  std::uint32_t rgb = 0;  ///< 0xRRGGBB
+};
+
+/// The head-up display: text and gauges Cairo draws over the frame.
+struct Hud {
+  std::string scene, view;
+  double time_s = 0, position_m = 0, speed_kmh = 0, exaggeration = 1;
+  struct Gauge {
+    std::string name;
+    double force_N = 0, max_N = 300;
+    bool contact_lost = false;
+  };
+  std::vector<Gauge> gauges;
+  double scale_bar_px = 0;       ///< length of the horizontal scale bar
+  std::string scale_bar_label;   ///< e.g. "10 m"
+  double uplift_bar_px = 0;      ///< length of the vertical bar of 10 cm of uplift, magnified
+};
+
+/// A frame as data.
+struct DrawList {
+  int width = 0, height = 0;
+  std::vector<DrawVertex> triangles;  ///< three vertices per triangle
+  Hud hud;
+  std::vector<std::array<double, 2>> head_px;     ///< centre of each pantograph's head strip
+  std::vector<std::array<double, 2>> dropper_px;  ///< middle of each dropper drawn
+  std::vector<bool> dropper_slack;                ///< of each dropper drawn
+};
+
+/// Build the draw list of one frame (no GL).
+DrawList build_draw_list(const LineGeometry& line, const FrameState& state, const RenderOptions& options);
+
+/// The OSMesa back-end: one GL context and framebuffer, reused for every frame of a size.
+class FrameRenderer {
+ public:
+  FrameRenderer(int width_px, int height_px);
+  ~FrameRenderer();
+  FrameRenderer(const FrameRenderer&) = delete;
+  FrameRenderer& operator=(const FrameRenderer&) = delete;
+  /// Draw the list and its HUD; the frame as top-down BGRA bytes (width * 4 per row).
+  const std::vector<std::uint8_t>& render(const DrawList& list);
+  /// "GL 4.5 (Core Profile) Mesa 22.3.6, llvmpipe" and the like.
+  std::string gl_description() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Pipe BGRA frames into ffmpeg (H.264 MP4). Throws RunError if ffmpeg is missing or fails.
+class VideoWriter {
+ public:
+  VideoWriter(const std::string& path, int width_px, int height_px, double fps);
+  ~VideoWriter();
+  VideoWriter(const VideoWriter&) = delete;
+  VideoWriter& operator=(const VideoWriter&) = delete;
+  void add(const std::vector<std::uint8_t>& bgra);
+  /// Finish the file; throws RunError if ffmpeg reports a failure.
+  void close();
+
+ private:
+  std::FILE* pipe_ = nullptr;
+  std::string path_;
+  std::size_t frame_bytes_ = 0;
+};
+
+/// Whether ffmpeg is on the PATH.
+bool ffmpeg_available();
+
+/// A small looping GIF preview (palette from the video) of an MP4; throws RunError on failure.
+void gif_from_video(const std::string& mp4_path, const std::string& gif_path, int width_px, double fps);
+
+}  // namespace wirewave

@@ -1,0 +1,328 @@
+// A frame as data: the wires, droppers, supports and pantographs of one instant projected to
+// pixels and cut into triangles (wires as ribbons, so MSAA never dots them), plus the HUD.
+// Side views draw the line on an anisotropic scale (the geometry fills the height) with the
+// displacements magnified `vertical_exaggeration` times relative to the horizontal scale; the
+// 3-D view draws the line at true scale with displacements magnified a tenth as much.
+#include <algorithm>
+#include <cmath>
+
+#include "wirewave/render.h"
+
+namespace wirewave {
+
+namespace {
+namespace col = frame_colour;
+
+// a projected point: pixel position and depth (0 front .. 1 back)
+struct Px {
+  double x = 0, y = 0, z = 0;
+  bool visible = true;
+};
+
+// world (x along the track, y to the left, z up) to pixels, for one view
+struct Camera {
+  View view = View::Follow;
+  int width = 0, height = 0;
+  // side views: x0 is the world x at the left edge
+  double x0 = 0, sx = 1, sz = 1, y_base = 0;
+  // 3-D view
+  double eye[3] = {0, 0, 0}, fwd[3] = {1, 0, 0}, right[3] = {0, -1, 0}, up[3] = {0, 0, 1};
+  double focal = 1, near = 0.5, far = 400;
+
+  Px project(double x, double y, double z, double layer) const {
+    Px p;
+    if (view != View::Perspective) {
+      p.x = (x - x0) * sx;
+      p.y = y_base - z * sz;
+      p.z = layer;
+      return p;
+    }
+    const double d[3] = {x - eye[0], y - eye[1], z - eye[2]};
+    const double depth = d[0] * fwd[0] + d[1] * fwd[1] + d[2] * fwd[2];
+    const double rx = d[0] * right[0] + d[1] * right[1] + d[2] * right[2];
+    const double uz = d[0] * up[0] + d[1] * up[1] + d[2] * up[2];
+    p.visible = depth > near;
+    const double dd = std::max(depth, near);
+    p.x = 0.5 * width + focal * rx / dd;
+    p.y = 0.5 * height - focal * uz / dd;
+    p.z = std::clamp((dd - near) / (far - near), 0.0, 1.0) * 0.9 + 0.05 * layer;
+    return p;
+  }
+};
+
+// emits triangles into the draw list
+struct Canvas {
+  std::vector<DrawVertex>& out;
+  void tri(const Px& a, const Px& b, const Px& c, std::uint32_t rgb) {
+    for (const Px* p : {&a, &b, &c})
+      out.push_back({static_cast<float>(p->x), static_cast<float>(p->y), static_cast<float>(p->z), rgb});
+  }
+  void quad(const Px& a, const Px& b, const Px& c, const Px& d, std::uint32_t rgb) {
+    tri(a, b, c, rgb);
+    tri(a, c, d, rgb);
+  }
+  // a segment as a ribbon `width` px wide, lengthened by half a width at each end so joins close
+  void segment(Px a, Px b, double width, std::uint32_t rgb) {
+    if (!a.visible || !b.visible) return;
+    double dx = b.x - a.x, dy = b.y - a.y;
+    const double len = std::hypot(dx, dy);
+    if (len < 1e-9) return;
+    dx /= len;
+    dy /= len;
+    const double h = width / 2, nx = -dy * h, ny = dx * h;
+    a.x -= dx * h;
+    a.y -= dy * h;
+    b.x += dx * h;
+    b.y += dy * h;
+    Px a0 = a, a1 = a, b0 = b, b1 = b;
+    a0.x += nx, a0.y += ny, a1.x -= nx, a1.y -= ny;
+    b0.x += nx, b0.y += ny, b1.x -= nx, b1.y -= ny;
+    quad(a0, b0, b1, a1, rgb);
+  }
+  // a polyline, thinned to segments of at least 2 px (shorter ones draw dotted under MSAA)
+  void polyline(const std::vector<Px>& pts, double width, std::uint32_t rgb) {
+    std::size_t last = 0;
+    for (std::size_t i = 1; i < pts.size(); ++i) {
+      const bool end = i + 1 == pts.size();
+      if (!pts[i].visible || !pts[last].visible) {
+        last = i;
+        continue;
+      }
+      if (!end && std::hypot(pts[i].x - pts[last].x, pts[i].y - pts[last].y) < 2.0) continue;
+      segment(pts[last], pts[i], width, rgb);
+      last = i;
+    }
+  }
+  void rect(double x0, double y0, double x1, double y1, double z, std::uint32_t rgb) {
+    quad({x0, y0, z}, {x1, y0, z}, {x1, y1, z}, {x0, y1, z}, rgb);
+  }
+  void disc(const Px& c, double r, std::uint32_t rgb) {
+    const int n = 16;
+    for (int i = 0; i < n; ++i) {
+      const double a0 = 2 * M_PI * i / n, a1 = 2 * M_PI * (i + 1) / n;
+      tri(c, {c.x + r * std::cos(a0), c.y + r * std::sin(a0), c.z}, {c.x + r * std::cos(a1), c.y + r * std::sin(a1), c.z},
+          rgb);
+    }
+  }
+};
+
+std::uint32_t lerp_rgb(std::uint32_t a, std::uint32_t b, double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  std::uint32_t out = 0;
+  for (int sh : {16, 8, 0}) {
+    const double ca = (a >> sh) & 255, cb = (b >> sh) & 255;
+    out |= static_cast<std::uint32_t>(std::lround(ca + (cb - ca) * t)) << sh;
+  }
+  return out;
+}
+
+// a dropper's colour: orange as it unloads, grey at its static tension, green as it loads;
+// slack in its own colour
+std::uint32_t dropper_colour(double force, double static_force, bool known) {
+  if (!known || static_force <= 0) return col::kDropperStatic;
+  if (force <= 0) return col::kDropperSlack;
+  const double r = force / static_force;
+  return r < 1 ? lerp_rgb(col::kDropperLow, col::kDropperStatic, r) : lerp_rgb(col::kDropperStatic, col::kDropperHigh, r - 1);
+}
+
+double value_or_zero(const std::vector<double>& v, std::size_t i) { return i < v.size() ? v[i] : 0.0; }
+
+// contact-wire stagger in the 3-D view: +-0.3 m alternating at the supports
+double stagger(const LineGeometry& g, double x) {
+  const double u = x / g.span_m;
+  const double k = std::floor(u), f = u - k;
+  const double s0 = (static_cast<long>(k) % 2 == 0) ? 0.3 : -0.3;
+  return s0 + (-2 * s0) * f;
+}
+
+double nice_length(double approx) {
+  for (double v : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0})
+    if (v >= approx) return v;
+  return 1000.0;
+}
+}  // namespace
+
+DrawList build_draw_list(const LineGeometry& g, const FrameState& st, const RenderOptions& o) {
+  DrawList dl;
+  dl.width = o.width_px;
+  dl.height = o.height_px;
+  Canvas cv{dl.triangles};
+  const double W = o.width_px, H = o.height_px;
+  const double lead = st.pantographs.empty() ? g.window_start_m : st.pantographs[0].position_m;
+  const bool side = o.view != View::Perspective;
+  const double z_roof = -1.9;  // the roof drawn this far below the contact wire [m]
+
+  // the camera of the view
+  Camera cam;
+  cam.view = o.view;
+  cam.width = o.width_px;
+  cam.height = o.height_px;
+  double x_lo = 0, x_hi = 0, e = 1;  // the stations drawn, and the magnification of displacements
+  if (side) {
+    if (o.view == View::Follow) {
+      x_lo = lead - 1.25 * g.span_m;
+      x_hi = lead + 1.25 * g.span_m;
+    } else {
+      const double len = g.window_end_m - g.window_start_m;
+      x_lo = g.window_start_m - 0.05 * len;
+      x_hi = g.window_end_m + 0.05 * len;
+    }
+    cam.x0 = x_lo;
+    cam.sx = W / (x_hi - x_lo);
+    const double z_top = g.encumbrance_m + 0.5, z_bottom = z_roof - 0.6;
+    const double top_px = 0.17 * H, bottom_px = 0.97 * H;
+    cam.sz = (bottom_px - top_px) / (z_top - z_bottom);
+    cam.y_base = top_px + z_top * cam.sz;
+    e = o.vertical_exaggeration * cam.sx / cam.sz;  // in units of the geometry's vertical scale
+  } else {
+    const double eye[3] = {lead - 14.0, -6.0, 3.6}, at[3] = {lead + 30.0, 0.0, -0.9};
+    double f[3] = {at[0] - eye[0], at[1] - eye[1], at[2] - eye[2]};
+    const double n = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    for (double& v : f) v /= n;
+    // right = f x z_up, up = right x f
+    double r[3] = {f[1], -f[0], 0};
+    const double rn = std::hypot(r[0], r[1]);
+    r[0] /= rn, r[1] /= rn;
+    const double u[3] = {r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0]};
+    for (int i = 0; i < 3; ++i) cam.eye[i] = eye[i], cam.fwd[i] = f[i], cam.right[i] = r[i], cam.up[i] = u[i];
+    cam.focal = 0.5 * H / std::tan(0.5 * 55.0 * M_PI / 180.0);
+    x_lo = lead - 15.0;
+    x_hi = lead + 220.0;
+    e = o.vertical_exaggeration / 10.0;
+  }
+  auto lateral = [&](double x) { return side ? 0.0 : stagger(g, x); };
+
+  // the ground and the track, and the masts with their arms, behind everything
+  const double z_rail = -5.3;  // rail level below the contact wire [m]
+  if (side) {
+    cv.rect(0, cam.project(0, 0, z_roof - 0.35, 0).y, W, H, 0.95, col::kGround);
+  } else {
+    const double x0 = cam.eye[0] + 1.0;
+    cv.quad(cam.project(x0, -40, z_rail, 1), cam.project(x_hi, -40, z_rail, 1), cam.project(x_hi, 40, z_rail, 1),
+            cam.project(x0, 40, z_rail, 1), col::kGround);
+    for (double y : {-0.72, 0.72}) cv.segment(cam.project(x0, y, z_rail, 0.9), cam.project(x_hi, y, z_rail, 0.9), 2.0, col::kMast);
+  }
+  for (double xs : g.support_x_m) {
+    if (xs < x_lo - 5 || xs > x_hi + 5) continue;
+    const double y_mast = side ? 0.0 : -3.2, top = g.encumbrance_m + 0.6;
+    const double w_mast = side ? 5.0 : 6.0;
+    cv.segment(cam.project(xs, y_mast, side ? z_roof - 0.35 : z_rail, 0.9), cam.project(xs, y_mast, top, 0.9), w_mast,
+               col::kMast);
+    // cantilever to the messenger and steady arm to the contact wire
+    cv.segment(cam.project(xs, y_mast, g.encumbrance_m + 0.25, 0.85),
+               cam.project(xs + (side ? 0.8 : 0.0), lateral(xs), g.encumbrance_m, 0.85), 3.0, col::kMast);
+    cv.segment(cam.project(xs - (side ? 3.0 : 0.0), y_mast, -0.25, 0.85), cam.project(xs, lateral(xs), 0.0, 0.85), 3.0,
+               col::kMast);
+  }
+
+  // the wires: static height plus magnified uplift
+  const std::size_t n = g.x_m.size();
+  auto wire = [&](const std::vector<double>& z0, const std::vector<double>& w, double layer, double width,
+                  std::uint32_t rgb) {
+    std::vector<Px> pts;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double x = g.x_m[i];
+      if (x < x_lo || x > x_hi || std::isnan(z0[i])) {
+        if (!pts.empty()) cv.polyline(pts, width, rgb);
+        pts.clear();
+        continue;
+      }
+      pts.push_back(cam.project(x, lateral(x), z0[i] + e * value_or_zero(w, i), layer));
+    }
+    cv.polyline(pts, width, rgb);
+  };
+  const double wire_px = side ? std::max(2.0, H / 300.0) : std::max(2.0, H / 360.0);
+  if (g.encumbrance_m > 0) wire(g.messenger_z_m, st.messenger_m, 0.5, wire_px, col::kMessenger);
+  wire(g.stitch_z_m, st.stitch_m, 0.48, wire_px * 0.8, col::kStitch);
+  wire(g.contact_z_m, st.contact_m, 0.4, wire_px * 1.2, col::kContactWire);
+
+  // droppers: contact wire up to the messenger or the stitch wire, coloured by their force
+  const bool forces = st.dropper_force_N.size() == g.droppers.size() && !g.droppers.empty();
+  for (std::size_t d = 0; d < g.droppers.size(); ++d) {
+    const auto& dr = g.droppers[d];
+    if (dr.x_m < x_lo || dr.x_m > x_hi) continue;
+    const std::size_t i = static_cast<std::size_t>(dr.station);
+    const double zc = g.contact_z_m[i] + e * value_or_zero(st.contact_m, i);
+    const double zu = dr.on_stitch && !std::isnan(g.stitch_z_m[i]) ? g.stitch_z_m[i] + e * value_or_zero(st.stitch_m, i)
+                                                                    : g.messenger_z_m[i] + e * value_or_zero(st.messenger_m, i);
+    const double f = forces ? st.dropper_force_N[d] : dr.static_tension_N;
+    const bool slack = forces && dr.static_tension_N > 0 && f <= 0;
+    const Px a = cam.project(dr.x_m, lateral(dr.x_m), zc, 0.45), b = cam.project(dr.x_m, lateral(dr.x_m), zu, 0.45);
+    if (!a.visible || !b.visible) continue;
+    const std::uint32_t c = dropper_colour(f, dr.static_tension_N, forces);
+    cv.segment(a, b, slack ? wire_px * 1.6 : wire_px * 0.8, c);
+    if (slack) cv.disc({a.x, a.y - 0.5 * wire_px, 0.44}, 2.2 * wire_px, col::kDropperSlack);
+    dl.dropper_px.push_back({0.5 * (a.x + b.x), 0.5 * (a.y + b.y)});
+    dl.dropper_slack.push_back(slack);
+  }
+
+  // the roof under the pantographs, and each pantograph: head strip on its frame
+  const double head_w_px = side ? std::max(18.0, W / 45.0) : 0.0, head_h_px = side ? std::max(5.0, H / 110.0) : 0.0;
+  if (side) {
+    const double y_roof = cam.project(0, 0, z_roof, 0).y;
+    double x_first = lead, x_last = lead;
+    for (const auto& p : st.pantographs) x_first = std::min(x_first, p.position_m), x_last = std::max(x_last, p.position_m);
+    const double left = std::max(0.0, cam.project(x_first - 60.0, 0, 0, 0).x);  // the train behind
+    const double right = std::min(W, cam.project(x_last + 12.0, 0, 0, 0).x);
+    if (right > left) cv.rect(left, y_roof, right, cam.project(0, 0, z_roof - 0.35, 0).y, 0.3, col::kRoof);
+  } else {
+    double x_first = lead;
+    for (const auto& p : st.pantographs) x_first = std::min(x_first, p.position_m);
+    const double x0 = std::max(x_first - 20.0, cam.eye[0] + 1.0), x1 = lead + 8.0;
+    cv.quad(cam.project(x0, -1.45, z_roof, 0), cam.project(x1, -1.45, z_roof, 0), cam.project(x1, 1.45, z_roof, 0),
+            cam.project(x0, 1.45, z_roof, 0), col::kRoof);
+    // the train's near side, a shade lighter
+    cv.quad(cam.project(x0, -1.45, z_roof, 0.02), cam.project(x1, -1.45, z_roof, 0.02),
+            cam.project(x1, -1.45, z_rail + 1.0, 0.02), cam.project(x0, -1.45, z_rail + 1.0, 0.02), col::kFrame);
+  }
+  for (const auto& p : st.pantographs) {
+    const std::size_t r = static_cast<std::size_t>(std::upper_bound(g.x_m.begin(), g.x_m.end(), p.position_m) -
+                                                   g.x_m.begin());
+    const std::size_t i0 = std::min(n - 1, r == 0 ? 0 : r - 1), i1 = std::min(n - 1, r);
+    const double a = i1 > i0 ? (p.position_m - g.x_m[i0]) / (g.x_m[i1] - g.x_m[i0]) : 0.0;
+    const double z_static = (1 - a) * g.contact_z_m[i0] + a * g.contact_z_m[i1];
+    const double z_head = z_static + e * p.head_displacement_m;
+    const Px h = cam.project(p.position_m, 0.0, z_head, 0.2);
+    if (!h.visible || h.x < -W || h.x > 2 * W) {
+      dl.head_px.push_back({h.x, h.y});
+      continue;
+    }
+    const Px base = cam.project(p.position_m - (side ? 1.4 : 1.0), 0.0, z_roof, 0.25);
+    const Px knee = cam.project(p.position_m + (side ? 1.1 : 0.8), 0.0, 0.5 * (z_head + z_roof), 0.25);
+    const double arm = side ? std::max(3.0, H / 180.0) : std::max(2.5, H / 200.0);
+    cv.segment(base, knee, arm, col::kFrame);
+    cv.segment(knee, cam.project(p.position_m, 0.0, z_head - (side ? 0.0 : 0.04), 0.25), arm, col::kFrame);
+    if (side) {
+      cv.rect(h.x - head_w_px / 2, h.y - head_h_px / 2, h.x + head_w_px / 2, h.y + head_h_px / 2, 0.2, col::kHead);
+      // horns at the strip's ends, in the frame's colour
+      cv.segment({h.x - head_w_px / 2, h.y, 0.21}, {h.x - head_w_px / 2 - head_h_px, h.y + head_h_px, 0.21}, 2.0,
+                 col::kFrame);
+      cv.segment({h.x + head_w_px / 2, h.y, 0.21}, {h.x + head_w_px / 2 + head_h_px, h.y + head_h_px, 0.21}, 2.0,
+                 col::kFrame);
+    } else {
+      const double hw = 0.95, hh = 0.05;
+      cv.quad(cam.project(p.position_m, -hw, z_head - hh, 0), cam.project(p.position_m, hw, z_head - hh, 0),
+              cam.project(p.position_m, hw, z_head + hh, 0), cam.project(p.position_m, -hw, z_head + hh, 0), col::kHead);
+    }
+    dl.head_px.push_back({h.x, h.y});
+  }
+
+  // the HUD
+  Hud& hud = dl.hud;
+  hud.scene = o.scene_name;
+  hud.view = view_name(o.view);
+  hud.time_s = st.time_s;
+  hud.position_m = lead;
+  hud.speed_kmh = o.speed_kmh;
+  hud.exaggeration = side ? o.vertical_exaggeration : o.vertical_exaggeration / 10.0;
+  for (const auto& p : st.pantographs) hud.gauges.push_back({p.name, p.contact_force_N, o.gauge_max_N, p.contact_force_N <= 0});
+  if (side) {
+    const double len = nice_length(0.12 * W / cam.sx);
+    hud.scale_bar_px = len * cam.sx;
+    hud.scale_bar_label = (len >= 1 ? std::to_string(static_cast<int>(len)) : std::string("<1")) + " m";
+    hud.uplift_bar_px = 0.1 * o.vertical_exaggeration * cam.sx;
+  }
+  return dl;
+}
+
+}  // namespace wirewave

@@ -1,0 +1,166 @@
+// From a recorded run to the frames' states: exact frame times t_k = k / fps, the wire field
+// interpolated between the two recorded steps around each, and the line's rest geometry.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "../model/fe_catenary.h"
+#include "../model/string_modal.h"
+#include "wirewave/render.h"
+
+namespace wirewave {
+
+View parse_view(const std::string& name) {
+  if (name == "follow") return View::Follow;
+  if (name == "overview") return View::Overview;
+  if (name == "perspective") return View::Perspective;
+  throw std::invalid_argument("unknown view '" + name + "' (one of follow, overview, perspective)");
+}
+
+const char* view_name(View v) {
+  switch (v) {
+    case View::Follow:
+      return "follow";
+    case View::Overview:
+      return "overview";
+    case View::Perspective:
+      return "perspective";
+  }
+  return "?";
+}
+
+long frame_count(const Model& m, double fps) { return static_cast<long>(std::floor(m.duration_s() * fps + 1e-9)) + 1; }
+
+namespace {
+// the step at or just before t, and the weight of the next one
+std::pair<long, double> step_of(const Model& m, double t) {
+  const double s = t / m.time_step_s;
+  long k = static_cast<long>(std::floor(s + 1e-9));
+  k = std::clamp(k, 0L, m.steps);
+  const double a = std::clamp(s - static_cast<double>(k), 0.0, 1.0);
+  return {k, a < 1e-9 ? 0.0 : a};
+}
+
+std::vector<double> blend(const std::vector<double>& a, const std::vector<double>& b, double w) {
+  if (w == 0.0 || b.size() != a.size()) return a;
+  std::vector<double> out(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) out[i] = (1 - w) * a[i] + w * b[i];
+  return out;
+}
+
+double at_time(const std::vector<double>& series, double sample_s, double t) {
+  if (series.empty()) return 0.0;
+  const double s = t / sample_s;
+  const std::size_t i = std::min(series.size() - 1, static_cast<std::size_t>(std::max(0.0, std::floor(s + 1e-9))));
+  if (i + 1 >= series.size()) return series.back();
+  const double w = std::clamp(s - static_cast<double>(i), 0.0, 1.0);
+  return (1 - w) * series[i] + w * series[i + 1];
+}
+}  // namespace
+
+std::vector<long> frame_field_steps(const Model& m, double fps) {
+  std::vector<long> steps;
+  const long n = frame_count(m, fps);
+  for (long k = 0; k < n; ++k) {
+    const auto [s, w] = step_of(m, static_cast<double>(k) / fps);
+    steps.push_back(s);
+    if (w > 0 && s < m.steps) steps.push_back(s + 1);
+  }
+  std::sort(steps.begin(), steps.end());
+  steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
+  return steps;
+}
+
+std::vector<FrameState> frame_states(const Model& m, const Recording& rec, double fps) {
+  std::vector<FrameState> out;
+  const long n = frame_count(m, fps);
+  // the recorded snapshots by step
+  auto snapshot = [&](long step) -> const WireSnapshot& {
+    const double t = m.time_step_s * static_cast<double>(step);
+    const auto it = std::lower_bound(rec.fields.begin(), rec.fields.end(), t - 0.25 * m.time_step_s,
+                                     [](const WireSnapshot& w, double x) { return w.time_s < x; });
+    if (it == rec.fields.end() || std::abs(it->time_s - t) > 0.25 * m.time_step_s)
+      throw std::logic_error("the run did not keep the wire field at step " + std::to_string(step) +
+                             " (simulate with frame_field_steps)");
+    return *it;
+  };
+  for (long k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) / fps;  // exact, never accumulated
+    const auto [s, w] = step_of(m, t);
+    const WireSnapshot& a = snapshot(s);
+    const WireSnapshot& b = w > 0 ? snapshot(s + 1) : a;
+    FrameState f;
+    f.time_s = t;
+    f.contact_m = blend(a.contact_m, b.contact_m, w);
+    f.messenger_m = blend(a.messenger_m, b.messenger_m, w);
+    f.stitch_m = blend(a.stitch_m, b.stitch_m, w);
+    f.dropper_force_N = blend(a.dropper_force_N, b.dropper_force_N, w);
+    for (std::size_t i = 0; i < rec.pantographs.size(); ++i) {
+      const auto& tr = rec.pantographs[i];
+      PantographState p;
+      p.name = m.pantographs[i].name;
+      p.position_m = m.scene.run.start_m - m.pantographs[i].offset_m + m.scene.run.speed_m_s() * t;
+      p.head_displacement_m = at_time(tr.head_displacement_m, m.sample_interval_s(), t);
+      p.contact_force_N = at_time(tr.contact_force_N, m.sample_interval_s(), t);
+      f.pantographs.push_back(p);
+    }
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+LineGeometry line_geometry(const Model& m, const std::vector<double>& stations) {
+  const CatenaryDesc& c = m.scene.catenary;
+  const Mesh& mesh = m.statics->mesh();
+  if (mesh.x_m.size() != stations.size()) throw std::logic_error("the wire field is not on the static model's stations");
+  LineGeometry g;
+  g.x_m = stations;
+  g.encumbrance_m = c.kind == "single_wire" ? 0.0 : c.encumbrance_m;
+  g.span_m = c.span_length_m;
+  g.window_start_m = m.scene.analysis.window_start_m;
+  g.window_end_m = m.scene.analysis.window_end_m;
+  for (int s : mesh.support_station) g.support_x_m.push_back(mesh.x_m[static_cast<std::size_t>(s)]);
+  // the design profile: contact wire at its presag, messenger on a parabola carrying both
+  // wires' weight (the catenary's classic sag w L^2 / 8 T), never closer than 0.2 m
+  const double L = c.span_length_m, g_m_s2 = 9.81;
+  const double w = g_m_s2 * (c.contact_wire.mass_per_length_kg_m + c.messenger_wire.mass_per_length_kg_m);
+  const double sag =
+      c.messenger_wire.tension_N > 0 ? std::min(w * L * L / (8 * c.messenger_wire.tension_N), c.encumbrance_m - 0.2) : 0;
+  auto bump = [&](double x) {
+    const double u = std::fmod(x, L) / L;
+    return 4 * u * (1 - u);
+  };
+  for (double x : stations) {
+    g.contact_z_m.push_back(-c.presag_m * bump(x));
+    g.messenger_z_m.push_back(g.encumbrance_m - sag * bump(x));
+    g.stitch_z_m.push_back(std::nan(""));
+  }
+  if (m.fe && m.fe->contact_height_m().size() == stations.size()) {  // form-found heights
+    g.contact_z_m = m.fe->contact_height_m();
+    for (std::size_t i = 0; i < stations.size(); ++i) g.messenger_z_m[i] = g.contact_z_m[i] + g.messenger_z_m[i];
+  }
+  // stitch wires: a chord between the messenger at their ends, hanging a little below it
+  if (c.kind == "stitched")
+    for (std::size_t j = 1; j + 1 < g.support_x_m.size(); ++j) {
+      const double xs = g.support_x_m[j], half = c.stitch_wire.length_m / 2;
+      for (std::size_t i = 0; i < stations.size(); ++i) {
+        const double x = stations[i];
+        if (x < xs - half || x > xs + half) continue;
+        const double u = (x - (xs - half)) / (2 * half);
+        const double ends = g.encumbrance_m - sag * bump(xs + half);
+        g.stitch_z_m[i] = ends - 0.08 * g.encumbrance_m * 4 * u * (1 - u);
+      }
+    }
+  for (std::size_t d = 0; d < mesh.dropper_station.size(); ++d) {
+    LineGeometry::Dropper dr;
+    dr.station = mesh.dropper_station[d];
+    dr.x_m = mesh.x_m[static_cast<std::size_t>(dr.station)];
+    dr.on_stitch = mesh.dropper_on_stitch[d];
+    if (m.fe && d < m.fe->droppers().size()) dr.static_tension_N = m.fe->droppers()[d].static_tension_N;
+    if (m.string && d < m.string->droppers.size()) dr.static_tension_N = m.string->droppers[d].static_tension_N;
+    g.droppers.push_back(dr);
+  }
+  return g;
+}
+
+}  // namespace wirewave

@@ -1,0 +1,210 @@
+// The renderer: frame times, the draw list without GL, and real OSMesa renders (golden images of
+// synthetic states, the head where the model puts it, slack droppers in their colour, a coloured
+// HUD, determinism). Goldens are rewritten only by WIREWAVE_REGEN_GOLDEN=1.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+
+#include "../helpers.h"
+#include "../image.h"
+#include "wirewave/png.h"
+#include "wirewave/render.h"
+#include "wirewave/simulate.h"
+
+using namespace wirewave;
+namespace fs = std::filesystem;
+
+namespace {
+// a four-span EN 50318 line on the stiffness model, and a synthetic instant on it: a bump of
+// uplift under the pantograph at 100 m, one dropper slack
+struct Synthetic {
+  Model model;
+  LineGeometry line;
+  FrameState state;
+};
+Synthetic synthetic(double head_x = 100.0) {
+  Synthetic s{build_model(load_scene_text(wwtest::simple_scene(4, "[run]\nmodel = \"fe\"\n"), "synthetic.toml")), {}, {}};
+  const auto& x = s.model.statics->mesh().x_m;
+  s.line = line_geometry(s.model, x);
+  s.state.time_s = 1.25;
+  for (double xi : x) {
+    const double bump = std::exp(-std::pow((xi - head_x) / 12.0, 2));
+    s.state.contact_m.push_back(0.06 * bump);
+    s.state.messenger_m.push_back(0.025 * bump);
+  }
+  for (const auto& d : s.line.droppers) s.state.dropper_force_N.push_back(d.static_tension_N * (1.0 + 0.5 * std::sin(d.x_m)));
+  // the dropper nearest the head goes slack
+  std::size_t nearest = 0;
+  for (std::size_t d = 0; d < s.line.droppers.size(); ++d)
+    if (std::abs(s.line.droppers[d].x_m - head_x - 6) < std::abs(s.line.droppers[nearest].x_m - head_x - 6)) nearest = d;
+  s.state.dropper_force_N[nearest] = 0.0;
+  s.state.pantographs.push_back({"leading", head_x, 0.07, 135.0});
+  return s;
+}
+
+RenderOptions options(View v, int w = 320, int h = 180) {
+  RenderOptions o;
+  o.view = v;
+  o.width_px = w;
+  o.height_px = h;
+  o.speed_kmh = 250;
+  o.scene_name = "synthetic";
+  return o;
+}
+
+wwtest::Image as_image(const std::vector<std::uint8_t>& bgra, int w, int h) {
+  wwtest::Image im;
+  im.w = w;
+  im.h = h;
+  for (std::size_t i = 0; i < bgra.size(); i += 4)
+    im.rgb.push_back((static_cast<unsigned>(bgra[i + 2]) << 16) | (static_cast<unsigned>(bgra[i + 1]) << 8) | bgra[i]);
+  return im;
+}
+
+int channel_distance(unsigned a, unsigned b) {
+  int d = 0;
+  for (int sh : {0, 8, 16}) d = std::max(d, std::abs(static_cast<int>((a >> sh) & 255) - static_cast<int>((b >> sh) & 255)));
+  return d;
+}
+}  // namespace
+
+TEST_CASE("render: frame times are k / fps exactly and the count follows from the duration") {
+  const Model m = build_model(load_scene(wwtest::scene_path("en50318_2002_250.toml"),
+                                         {parse_override("run.model=\"stiffness\"")}));
+  // 8.64 s at 30 fps: frames at 0, 1/30, ..., 259/30 = 8.633 s
+  CHECK(frame_count(m, 30.0) == 260);
+  CHECK(frame_count(m, 25.0) == static_cast<long>(std::floor(m.duration_s() * 25.0 + 1e-9)) + 1);
+  const Recording rec = simulate(m, {}, frame_field_steps(m, 30.0));
+  const auto frames = frame_states(m, rec, 30.0);
+  REQUIRE(frames.size() == 260);
+  for (std::size_t k = 0; k < frames.size(); ++k) CHECK(frames[k].time_s == static_cast<double>(k) / 30.0);
+  // the head position follows x = start + v t at the frame time, not at a step
+  CHECK(frames[101].pantographs[0].position_m ==
+        Approx(m.scene.run.start_m + m.scene.run.speed_m_s() * 101.0 / 30.0).margin(1e-9));
+  // the interpolated field lies between its two recorded steps
+  const double t = frames[7].time_s, s = t / m.time_step_s;
+  REQUIRE(s != std::floor(s));
+}
+
+TEST_CASE("render: the draw list puts the head where the state projects it, and flags the slack dropper") {
+  const Synthetic s = synthetic();
+  for (View v : {View::Follow, View::Overview, View::Perspective}) {
+    const DrawList dl = build_draw_list(s.line, s.state, options(v));
+    INFO(view_name(v));
+    REQUIRE(dl.head_px.size() == 1);
+    CHECK(dl.triangles.size() % 3 == 0);
+    CHECK(dl.triangles.size() > 300);
+    CHECK(std::count(dl.dropper_slack.begin(), dl.dropper_slack.end(), true) == 1);
+    CHECK(dl.hud.gauges.size() == 1);
+  }
+  // side views: x maps linearly, the head sits above the static wire by its magnified displacement
+  const DrawList a = build_draw_list(s.line, s.state, options(View::Follow, 640, 360));
+  Synthetic up = s;
+  up.state.pantographs[0].head_displacement_m += 0.01;  // 1 cm higher
+  const DrawList b = build_draw_list(up.line, up.state, options(View::Follow, 640, 360));
+  CHECK(a.head_px[0][0] == Approx(320.0).margin(0.5));  // centred on the leading pantograph
+  // 1 cm times the exaggeration 50, on the horizontal scale (640 px over 2.5 spans of 60 m)
+  CHECK(a.head_px[0][1] - b.head_px[0][1] == Approx(0.01 * 50 * 640 / 150.0).epsilon(1e-9));
+}
+
+TEST_CASE("render: golden frames of a synthetic state, one per view", "[golden]") {
+  const Synthetic s = synthetic();
+  FrameRenderer r(320, 180);
+  for (View v : {View::Follow, View::Overview, View::Perspective}) {
+    const auto& px = r.render(build_draw_list(s.line, s.state, options(v)));
+    wwtest::check_golden(std::string("frame_") + view_name(v),
+                         [&](const std::string& path) { write_png(path, px.data(), 320, 180, 320 * 4); });
+  }
+}
+
+TEST_CASE("render: real frames: not blank, head within 2 px, slack colour, coloured HUD, deterministic") {
+  const int W = 640, H = 360;
+  FrameRenderer r(W, H);
+  INFO(r.gl_description());
+  for (View v : {View::Follow, View::Overview, View::Perspective}) {
+    INFO(view_name(v));
+    const Synthetic s = synthetic();
+    const DrawList dl = build_draw_list(s.line, s.state, options(v, W, H));
+    const std::vector<std::uint8_t> first = r.render(dl);
+    const wwtest::Image im = as_image(first, W, H);
+    // not blank: many colours and much drawn
+    long drawn = 0;
+    for (unsigned c : im.rgb) drawn += c != frame_colour::kBackground;
+    CHECK(drawn > W * H / 20);
+    // the head strip's colour is centred within 2 px of the projected head
+    double sx = 0, sy = 0, n = 0;
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x)
+        if (channel_distance(im.at(x, y), frame_colour::kHead) < 24) sx += x + 0.5, sy += y + 0.5, n += 1;
+    REQUIRE(n > 10);
+    CHECK(std::hypot(sx / n - dl.head_px[0][0], sy / n - dl.head_px[0][1]) <= 2.0);
+    // the slack dropper shows the slack colour at its middle
+    for (std::size_t d = 0; d < dl.dropper_px.size(); ++d)
+      if (dl.dropper_slack[d]) {
+        int best = 255;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx)
+            best = std::min(best, channel_distance(im.at(static_cast<int>(dl.dropper_px[d][0]) + dx,
+                                                         static_cast<int>(dl.dropper_px[d][1]) + dy),
+                                                   frame_colour::kDropperSlack));
+        CHECK(best < 30);
+      }
+    // the HUD gauge is drawn blue (a red/blue swap in the read-back would make it 0xB27200)
+    long blue = 0, swapped = 0;
+    for (unsigned c : im.rgb) {
+      blue += c == frame_colour::kHudGauge;
+      swapped += c == 0xB27200;
+    }
+    CHECK(blue > 100);
+    CHECK(swapped == 0);
+    // the same frame again is byte-identical; a moved head changes it
+    CHECK(r.render(dl) == first);
+    Synthetic moved = synthetic(103.0);
+    CHECK(r.render(build_draw_list(moved.line, moved.state, options(v, W, H))) != first);
+  }
+}
+
+TEST_CASE("render: the command writes exactly duration x fps + 1 frames, byte-identical across processes") {
+  const std::string dir = wwtest::temp_dir("render_cli");
+  const std::string args = "render '" + wwtest::scene_path("en50318_2002_250.toml") +
+                           "' --set 'run.model=\"stiffness\"' --set run.end_m=400 --fps 12 --width 320 --height 180 "
+                           "--quiet -o '" + dir;
+  REQUIRE(wwtest::run_cli(args + "/a'").code == 0);
+  REQUIRE(wwtest::run_cli(args + "/b'").code == 0);
+  // from the first support to 400 m at 250 km/h: 5.76 s, frames at k / 12 for k = 0 .. 69
+  std::size_t frames = 0;
+  for (const auto& e : fs::directory_iterator(dir + "/a")) frames += e.path().extension() == ".png";
+  const Model m = build_model(load_scene(wwtest::scene_path("en50318_2002_250.toml"),
+                                         {parse_override("run.model=\"stiffness\""), parse_override("run.end_m=400")}));
+  CHECK(static_cast<long>(frames) == frame_count(m, 12.0));
+  CHECK(frames == static_cast<std::size_t>(std::floor(m.duration_s() * 12 + 1e-9)) + 1);
+  // the moving run: successive frames differ; the two processes agree byte for byte
+  CHECK(wwtest::read_file(dir + "/a/frame_00010.png") != wwtest::read_file(dir + "/a/frame_00011.png"));
+  for (const char* f : {"/frame_00000.png", "/frame_00020.png"})
+    CHECK(wwtest::read_file(dir + "/a" + f) == wwtest::read_file(dir + "/b" + f));
+  // an unknown view or format is bad input
+  auto r = wwtest::run_cli("render '" + wwtest::scene_path("en50318_2002_250.toml") + "' --view sideways -o '" + dir + "/c'");
+  CHECK(r.code == 2);
+  CHECK(r.err.find("--view: error: --view: unknown view 'sideways' (one of follow, overview, perspective)") !=
+        std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/c"));
+}
+
+TEST_CASE("render: MP4 through ffmpeg and a GIF preview") {
+  if (!ffmpeg_available()) {
+    if (std::getenv("CI")) FAIL("ffmpeg is missing but CI must run this test (scripts/bootstrap.sh installs it)");
+    WARN("skipped: ffmpeg not found");
+    return;
+  }
+  const std::string dir = wwtest::temp_dir("render_video");
+  const std::string scene = "'" + wwtest::scene_path("en50318_2002_250.toml") +
+                            "' --set 'run.model=\"stiffness\"' --set run.end_m=400 --fps 5 --width 320 --height 180 --quiet";
+  REQUIRE(wwtest::run_cli("render " + scene + " --format mp4 -o '" + dir + "/mp4'").code == 0);
+  const std::string mp4 = wwtest::read_file(dir + "/mp4/video.mp4");
+  REQUIRE(mp4.size() > 1000);
+  CHECK(mp4.compare(4, 4, "ftyp") == 0);
+  CHECK(fs::exists(dir + "/mp4/poster.png"));
+  REQUIRE(wwtest::run_cli("render " + scene + " --format gif -o '" + dir + "/gif'").code == 0);
+  CHECK(wwtest::read_file(dir + "/gif/preview.gif").compare(0, 6, "GIF89a") == 0);
+  CHECK_FALSE(fs::exists(dir + "/gif/video.tmp.mp4"));
+}

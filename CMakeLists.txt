@@ -77,6 +77,7 @@ add_library(wirewave_lib
   src/render/draw_list.cpp
   src/render/gl_backend.cpp
   src/render/video.cpp
+  src/render/report_animation.cpp
   src/study/study.cpp
   src/study/run_study.cpp
   src/study/study_report.cpp

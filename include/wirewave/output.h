@@ -31,8 +31,8 @@ std::string droppers_csv(const Model& model);
 std::string supports_csv(const Recording& rec);
 
 /// wire_shapes.csv text: time_s, position_m, contact_uplift_m, messenger_uplift_m (empty when
-/// the model has no messenger field), one row per station of every wire snapshot.
-std::string wire_shapes_csv(const Recording& rec);
+/// the model has no messenger field), one row per station at each wire_shape_positions instant.
+std::string wire_shapes_csv(const Model& model, const Recording& rec);
 
 /// run.toml text: what made the folder (wirewave version, model, steps, wall time) and every
 /// resolved scene value, so `report --from` can tell whether the folder matches a scene.

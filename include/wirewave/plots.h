@@ -26,10 +26,6 @@ struct LabelledForces {
 /// window, overlaid (named `compare_p<i>_force`).
 std::vector<NamedFigure> overlaid_force_figures(const Model& model, const std::vector<LabelledForces>& runs);
 
-/// Leading-pantograph positions at which the wire-shape figure shows the contact wire: the
-/// evaluation window's start, thirds and end [m].
-std::vector<double> wire_shape_positions(const Model& model);
-
 /// One-sided amplitude spectrum of a real signal: |X_k| scaled so that a sine of amplitude A
 /// shows A at its bin (Eigen's FFT; the signal is used as given, no window).
 std::vector<double> amplitude_spectrum(const std::vector<double>& signal);

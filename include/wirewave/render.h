@@ -12,6 +12,7 @@
 
 #include "wirewave/model.h"
 #include "wirewave/recording.h"
+#include "wirewave/report.h"
 
 namespace wirewave {
 
@@ -31,6 +32,7 @@ struct PantographState {
   double position_m = 0;           ///< along the line
   double head_displacement_m = 0;  ///< head height above the wire's static height
   double contact_force_N = 0;      ///< raw
+  double wire_uplift_m = 0;        ///< contact-wire uplift at the contact point
 };
 
 /// Everything a frame shows, at one instant; fields on the stations of Recording::field_x_m.
@@ -160,6 +162,12 @@ class VideoWriter {
 
 /// Whether ffmpeg is on the PATH.
 bool ffmpeg_available();
+
+/// The animation of a report, written into `dir`: every frame of the run at the scene's render
+/// settings (follow view) as an MP4 with a GIF fallback (when ffmpeg is there), a poster, and key
+/// frames at the largest contact-wire uplift, the first contact loss and a support passed in the
+/// evaluation window. The run must have kept frame_field_steps at the scene's fps.
+ReportAnimation write_report_animation(const std::string& dir, const Model& model, const Recording& rec);
 
 /// A small looping GIF preview (palette from the video) of an MP4; throws RunError on failure.
 void gif_from_video(const std::string& mp4_path, const std::string& gif_path, int width_px, double fps);

@@ -1,6 +1,7 @@
 #pragma once
 // The HTML report of a configuration: one self-contained folder (index.html, its figures, the
 // data), reading only the Model, the Recording and the Metrics.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,7 +31,7 @@ std::string figure_html(const NamedFigure& figure);
 
 /// Seconds spent on each stage of a report.
 struct ReportTiming {
-  double plots_s = 0, writing_s = 0;
+  double plots_s = 0, animation_s = 0, writing_s = 0;
 };
 
 /// One model's run of the scene, for the side-by-side comparison.
@@ -44,10 +45,27 @@ struct ComparedModel {
   long dofs = 0;           ///< unknowns
 };
 
+/// The animation a report embeds, as written into its folder (file names relative to it).
+struct ReportAnimation {
+  std::string video;   ///< MP4, "" without ffmpeg
+  std::string gif;     ///< GIF fallback, "" without ffmpeg
+  std::string poster;  ///< the video's poster frame (PNG)
+  std::string note;    ///< what is missing and why, "" when complete
+  std::string remark;  ///< a plain remark (e.g. that the run lost no contact)
+  struct KeyFrame {
+    std::string file, caption;
+  };
+  std::vector<KeyFrame> key_frames;  ///< max uplift, first contact loss, passing a support
+};
+
+/// Makes the animation inside the report's (temporary) folder.
+using AnimationMaker = std::function<ReportAnimation(const std::string& dir)>;
+
 /// Write the report into `dir` (atomically: a failure leaves a previous report intact); with
-/// `compared` not empty it holds a model comparison section (table and overlaid forces).
+/// `compared` not empty it holds a model comparison section (table and overlaid forces); with
+/// `animation` it embeds the video, its GIF fallback and the key frames.
 ReportTiming write_report(const std::string& dir, const Model& model, const Recording& rec,
                           const std::vector<std::vector<double>>& filtered, const Metrics& metrics,
-                          const std::vector<ComparedModel>& compared = {});
+                          const std::vector<ComparedModel>& compared = {}, const AnimationMaker& animation = {});
 
 }  // namespace wirewave

@@ -15,6 +15,14 @@ using ProgressFn = std::function<void(double)>;
 /// at each of `field_steps` (step indices k, time k dt; sorted, within 0..steps).
 Recording simulate(const Model& model, const ProgressFn& progress = {}, const std::vector<long>& field_steps = {});
 
+/// Leading-pantograph positions at which reports show the contact wire's shape: the evaluation
+/// window's start, thirds and end [m].
+std::vector<double> wire_shape_positions(const Model& model);
+
+/// The recorded wire snapshots at these steps (those the run kept), in step order.
+std::vector<const WireSnapshot*> snapshots_at_steps(const Model& model, const Recording& rec,
+                                                    const std::vector<long>& steps);
+
 /// Steps at which the leading pantograph is nearest to each of `positions_m`.
 std::vector<long> steps_at_positions(const Model& model, const std::vector<double>& positions_m);
 

@@ -5,6 +5,7 @@
 #include "common.h"
 #include "subcommands.h"
 #include "wirewave/error.h"
+#include "wirewave/render.h"
 #include "wirewave/report.h"
 
 namespace wirewave::cli {
@@ -12,7 +13,7 @@ namespace wirewave::cli {
 namespace {
 struct ReportArgs : SceneArgs {
   std::string out_dir, from_dir;
-  bool compare_models = false;
+  bool compare_models = false, no_animation = false;
 };
 
 // the scene with every model: the report's own run where the model is the scene's, a fresh
@@ -50,7 +51,8 @@ std::vector<ComparedModel> compare_models(const ReportArgs& args, const Complete
 }
 
 int report(const ReportArgs& args) {
-  const CompletedRun run = args.from_dir.empty() ? run_scene(args, "simulate") : reuse_run(args, args.from_dir);
+  const bool animate = !args.no_animation && args.from_dir.empty();
+  const CompletedRun run = args.from_dir.empty() ? run_scene(args, "simulate", animate) : reuse_run(args, args.from_dir);
   const Metrics mt = compute_metrics(run.model, run.rec, run.filtered);
   std::string dir = args.out_dir;
   if (dir.empty()) {
@@ -58,10 +60,13 @@ int report(const ReportArgs& args) {
     dir = "reports/" + stem.substr(0, stem.rfind('.'));
   }
   const auto compared = args.compare_models ? compare_models(args, run) : std::vector<ComparedModel>{};
-  const ReportTiming t = write_report(dir, run.model, run.rec, run.filtered, mt, compared);
+  AnimationMaker animation;
+  if (animate) animation = [&](const std::string& d) { return write_report_animation(d, run.model, run.rec); };
+  const ReportTiming t = write_report(dir, run.model, run.rec, run.filtered, mt, compared, animation);
   if (!args.quiet)
-    std::printf("wrote %s/index.html (simulation %.2f s%s, figures %.2f s, writing %.2f s)\n", dir.c_str(),
-                run.rec.wall_time_s, args.from_dir.empty() ? "" : ", reused", t.plots_s, t.writing_s);
+    std::printf("wrote %s/index.html (simulation %.2f s%s, figures %.2f s, animation %.2f s, writing %.2f s)\n",
+                dir.c_str(), run.rec.wall_time_s, args.from_dir.empty() ? "" : ", reused", t.plots_s, t.animation_s,
+                t.writing_s);
   return 0;
 }
 }  // namespace
@@ -75,6 +80,9 @@ void register_report(CLI::App& app, std::function<int()>& run) {
   sub->add_option("--from", args->from_dir,
                   "reuse this `simulate` output folder instead of running (it must come from the same scene and "
                   "--set values)");
+  sub->add_flag("--no-animation", args->no_animation,
+                "leave out the animation (video, GIF, key frames); --from leaves it out too, the simulate folder "
+                "keeps no frames");
   sub->add_flag("--compare-models", args->compare_models,
                 "also run the scene with every model (stiffness, string_modal, fe) and compare them side by side");
   sub->callback([&run, args] { run = [args] { return guarded([&] { return report(*args); }); }; });

@@ -3,12 +3,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
 #include "wirewave/error.h"
 #include "wirewave/output.h"
 #include "wirewave/plots.h"
+#include "wirewave/render.h"
 #include "wirewave/simulate.h"
 
 namespace wirewave::cli {
@@ -33,12 +35,19 @@ SceneDesc load(const SceneArgs& args) {
   return load_scene(args.scene.empty() ? default_scene_path() : args.scene, overrides);
 }
 
-CompletedRun run_scene(const SceneArgs& args, const std::string& label) {
+CompletedRun run_scene(const SceneArgs& args, const std::string& label, bool frames) {
   CompletedRun r{load(args), {}, {}, {}};
   r.model = build_model(r.scene);
+  std::vector<long> steps = steps_at_positions(r.model, wire_shape_positions(r.model));
+  if (frames) {
+    const auto more = frame_field_steps(r.model, r.scene.render.fps);
+    steps.insert(steps.end(), more.begin(), more.end());
+    std::sort(steps.begin(), steps.end());
+    steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
+  }
   {
     Progress bar(args.quiet, label);  // ends its line before anything else is printed
-    r.rec = simulate(r.model, [&](double f) { bar(f); }, steps_at_positions(r.model, wire_shape_positions(r.model)));
+    r.rec = simulate(r.model, [&](double f) { bar(f); }, steps);
   }
   r.filtered = filtered_forces(r.model, r.rec);
   return r;

@@ -32,8 +32,10 @@ struct CompletedRun {
   std::vector<std::vector<double>> filtered;
 };
 
-/// Load, build and simulate a scene with a progress bar labelled `label` (ended before return).
-CompletedRun run_scene(const SceneArgs& args, const std::string& label);
+/// Load, build and simulate a scene with a progress bar labelled `label` (ended before return),
+/// keeping the wire field at the report's instants, and around every frame at the scene's fps
+/// when `frames` is set.
+CompletedRun run_scene(const SceneArgs& args, const std::string& label, bool frames = false);
 
 /// The same from a simulate folder made from this scene (throws SceneError if it does not match).
 CompletedRun reuse_run(const SceneArgs& args, const std::string& dir);

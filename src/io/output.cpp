@@ -12,6 +12,7 @@
 
 #include "../model/fe_catenary.h"
 #include "wirewave/integrator.h"
+#include "wirewave/simulate.h"
 #include "wirewave/version.h"
 
 namespace wirewave {
@@ -172,10 +173,11 @@ std::string supports_csv(const Recording& rec) {
   return out;
 }
 
-std::string wire_shapes_csv(const Recording& rec) {
+std::string wire_shapes_csv(const Model& m, const Recording& rec) {
   std::string out = "time_s,position_m,contact_uplift_m,messenger_uplift_m\n";
   char buf[96];
-  for (const auto& w : rec.fields)
+  for (const WireSnapshot* s : snapshots_at_steps(m, rec, steps_at_positions(m, wire_shape_positions(m)))) {
+    const WireSnapshot& w = *s;
     for (std::size_t j = 0; j < rec.field_x_m.size(); ++j) {
       std::snprintf(buf, sizeof buf, "%.6f,%.4f,%.7g,", w.time_s, rec.field_x_m[j], w.contact_m[j]);
       out += buf;
@@ -185,6 +187,7 @@ std::string wire_shapes_csv(const Recording& rec) {
       }
       out += "\n";
     }
+  }
   return out;
 }
 
@@ -205,7 +208,7 @@ void write_simulation_files(const std::string& dir, const Model& m, const Record
   write_text_file(dir + "/elasticity.csv", elasticity_csv(m));
   if (m.fe) write_text_file(dir + "/droppers.csv", droppers_csv(m));
   write_text_file(dir + "/supports.csv", supports_csv(rec));
-  write_text_file(dir + "/wire_shapes.csv", wire_shapes_csv(rec));
+  write_text_file(dir + "/wire_shapes.csv", wire_shapes_csv(m, rec));
   write_text_file(dir + "/run.toml", run_toml(m, rec));
 }
 

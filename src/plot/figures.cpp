@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "wirewave/plots.h"
+#include "wirewave/simulate.h"
 #include "wirewave/validation.h"
 
 namespace wirewave {
@@ -32,10 +33,6 @@ std::vector<NamedFigure> overlaid_force_figures(const Model& m, const std::vecto
   return out;
 }
 
-std::vector<double> wire_shape_positions(const Model& m) {
-  const double w0 = m.scene.analysis.window_start_m, w1 = m.scene.analysis.window_end_m;
-  return {w0, w0 + (w1 - w0) / 3, w0 + 2 * (w1 - w0) / 3, w1};
-}
 
 std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
                                           const std::vector<std::vector<double>>& filtered, const Metrics& mt) {
@@ -164,20 +161,21 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
     }
   }
   // the paper's Fig. 5-6, along the line: the contact wire's shape at the recorded instants
-  if (!rec.fields.empty()) {
+  const auto shapes = snapshots_at_steps(m, rec, steps_at_positions(m, wire_shape_positions(m)));
+  if (!shapes.empty()) {
     Figure f;
-    f.title = "Contact-wire shape along the line at " + std::to_string(rec.fields.size()) + " instants";
+    f.title = "Contact-wire shape along the line at " + std::to_string(shapes.size()) + " instants";
     f.x.label = "position along the line [m]";
     f.y_left.label = "contact-wire uplift [mm]";
     const double lead0 = m.scene.run.start_m, v = m.scene.run.speed_m_s();
-    for (std::size_t j = 0; j < rec.fields.size(); ++j) {
+    for (std::size_t j = 0; j < shapes.size(); ++j) {
       Series w;
       char label[96];
-      std::snprintf(label, sizeof label, "t = %.2f s, leading head at %.0f m", rec.fields[j].time_s,
-                    lead0 + v * rec.fields[j].time_s);
+      std::snprintf(label, sizeof label, "t = %.2f s, leading head at %.0f m", shapes[j]->time_s,
+                    lead0 + v * shapes[j]->time_s);
       w.label = label;
       std::vector<double> mm;
-      for (double u : rec.fields[j].contact_m) mm.push_back(1000.0 * u);
+      for (double u : shapes[j]->contact_m) mm.push_back(1000.0 * u);
       cropped(rec.field_x_m, mm, w);
       f.series.push_back(w);
     }

@@ -102,6 +102,7 @@ std::vector<FrameState> frame_states(const Model& m, const Recording& rec, doubl
       p.position_m = m.scene.run.start_m - m.pantographs[i].offset_m + m.scene.run.speed_m_s() * t;
       p.head_displacement_m = at_time(tr.head_displacement_m, m.sample_interval_s(), t);
       p.contact_force_N = at_time(tr.contact_force_N, m.sample_interval_s(), t);
+      p.wire_uplift_m = at_time(tr.wire_uplift_m, m.sample_interval_s(), t);
       f.pantographs.push_back(p);
     }
     out.push_back(std::move(f));

@@ -82,7 +82,8 @@ th{background:#f2f6fa}td.n{text-align:right;font-variant-numeric:tabular-nums}
 .ok{color:#007a58;font-weight:bold}.bad{color:#b34700;font-weight:bold}
 figure{margin:1em 0}figure img{width:100%;border:1px solid #ddd}figcaption{font-size:.9em;color:#555}
 .mark{font-family:monospace;color:#555}td.u{white-space:nowrap}
-@media print{h2{page-break-after:avoid}figure{page-break-inside:avoid}}
+.strip{display:flex;gap:.6em}.strip figure{flex:1;margin:.4em 0}
+@media print{video{display:none}h2{page-break-after:avoid}figure{page-break-inside:avoid}}
 )";
 
 }  // namespace
@@ -96,11 +97,30 @@ std::string figure_html(const NamedFigure& f) {
 
 namespace {
 void figure_html(std::ostringstream& o, const NamedFigure& f) { o << figure_html(f); }
+
+// the animation: the video with its poster, the GIF where video does not play, the key frames
+std::string animation_html(const ReportAnimation& a) {
+  std::ostringstream o;
+  o << "<section id=\"animation\"><h2>The run, animated</h2>\n";
+  if (!a.video.empty())
+    o << "<video controls loop muted playsinline preload=\"metadata\" poster=\"" << a.poster
+      << "\" style=\"width:100%\"><source src=\"" << a.video << "\" type=\"video/mp4\"><img src=\"" << a.gif
+      << "\" alt=\"animation of the run\" style=\"width:100%\"></video>\n<p>Also as <a href=\"" << a.gif
+      << "\">a GIF preview</a>.</p>\n";
+  if (!a.note.empty()) o << "<p class=\"bad\">" << html_escape(a.note) << "</p>\n";
+  if (!a.remark.empty()) o << "<p>" << html_escape(a.remark) << "</p>\n";
+  o << "<div class=\"strip\">";
+  for (const auto& k : a.key_frames)
+    o << "<figure><img src=\"" << k.file << "\" alt=\"" << html_escape(k.caption) << "\"><figcaption>"
+      << html_escape(k.caption) << "</figcaption></figure>";
+  o << "</div></section>\n";
+  return o.str();
+}
 }  // namespace
 
 ReportTiming write_report(const std::string& dir, const Model& m, const Recording& rec,
                           const std::vector<std::vector<double>>& filtered, const Metrics& mt,
-                          const std::vector<ComparedModel>& compared) {
+                          const std::vector<ComparedModel>& compared, const AnimationMaker& animation) {
   ReportTiming timing;
   const auto t0 = std::chrono::steady_clock::now();
   const auto figures = standard_figures(m, rec, filtered, mt);
@@ -156,7 +176,10 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
   o << "<section id=\"paper-figures\"><h2>The paper's figures</h2>\n";
   for (const auto& f : figures)
     if (f.group == FigureGroup::Paper) figure_html(o, f);
-  o << "</section>\n<section id=\"engineering-figures\"><h2>Engineering figures</h2>\n";
+  o << "</section>\n";
+  const std::string page_head = o.str();  // the animation section goes here, once it is made
+  o.str("");
+  o << "<section id=\"engineering-figures\"><h2>Engineering figures</h2>\n";
   for (const auto& f : figures)
     if (f.group == FigureGroup::Engineering) figure_html(o, f);
   o << "</section>\n";
@@ -254,13 +277,19 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
 
   // the folder: page, figures, data
   write_dir_atomically(dir, [&](const std::string& d) {
-    write_text_file(d + "/index.html", o.str());
+    std::string anim;
+    if (animation) {
+      const auto a0 = std::chrono::steady_clock::now();
+      anim = animation_html(animation(d));
+      timing.animation_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - a0).count();
+    }
+    write_text_file(d + "/index.html", page_head + anim + o.str());
     for (const auto& [name, bytes] : files) write_text_file(d + "/" + name, bytes);
     write_simulation_files(d, m, rec, filtered, mt);
   });
   const auto t2 = std::chrono::steady_clock::now();
   timing.plots_s = std::chrono::duration<double>(t1 - t0).count();
-  timing.writing_s = std::chrono::duration<double>(t2 - t1).count();
+  timing.writing_s = std::chrono::duration<double>(t2 - t1).count() - timing.animation_s;
   return timing;
 }
 

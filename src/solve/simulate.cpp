@@ -133,6 +133,25 @@ Recording simulate_stiffness(const Model& m, const ProgressFn& progress, const s
   return rec;
 }
 
+std::vector<double> wire_shape_positions(const Model& m) {
+  const double w0 = m.scene.analysis.window_start_m, w1 = m.scene.analysis.window_end_m;
+  return {w0, w0 + (w1 - w0) / 3, w0 + 2 * (w1 - w0) / 3, w1};
+}
+
+std::vector<const WireSnapshot*> snapshots_at_steps(const Model& m, const Recording& rec,
+                                                    const std::vector<long>& steps) {
+  std::vector<const WireSnapshot*> out;
+  for (long k : steps) {
+    const double t = m.time_step_s * static_cast<double>(k);
+    const auto it = std::lower_bound(rec.fields.begin(), rec.fields.end(), t - 0.25 * m.time_step_s,
+                                     [](const WireSnapshot& w, double x) { return w.time_s < x; });
+    if (it != rec.fields.end() && std::abs(it->time_s - t) <= 0.25 * m.time_step_s &&
+        (out.empty() || out.back() != &*it))
+      out.push_back(&*it);
+  }
+  return out;
+}
+
 std::vector<long> steps_at_positions(const Model& m, const std::vector<double>& positions_m) {
   std::vector<long> out;
   const double per_step = m.scene.run.speed_m_s() * m.time_step_s;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "../helpers.h"
+#include "wirewave/render.h"
 
 namespace fs = std::filesystem;
 using wwtest::run_cli;
@@ -266,7 +267,7 @@ TEST_CASE("cli: report writes a self-contained folder with every section, escape
   const std::string dir = wwtest::temp_dir("report");
   auto r = run_cli("report '" + wwtest::scene_path("en50318_2002_250.toml") +
                    "' --set 'run.model=\"stiffness\"' --set 'name=\"<script>alert(1)</script>\"' -o '" + dir +
-                   "/out' --quiet");
+                   "/out' --quiet --no-animation");
   REQUIRE(r.code == 0);
   const std::string html = wwtest::read_file(dir + "/out/index.html");
   for (const char* id : {"verdict", "metrics", "paper-figures", "engineering-figures", "catenary", "scene", "run"})
@@ -331,7 +332,7 @@ TEST_CASE("cli: report --compare-models runs every model and records the one tha
   // central difference is refused (its stability limit is 7.6 ms here)
   auto r = run_cli("report '" + wwtest::scene_path("en50318_2002_250.toml") +
                    "' --set run.time_step_s=0.01 --set run.end_m=320 --set analysis.window_end_m=300 "
-                   "--compare-models -o '" + dir + "/out' --quiet");
+                   "--compare-models --no-animation -o '" + dir + "/out' --quiet");
   REQUIRE(r.code == 0);
   const std::string html = wwtest::read_file(dir + "/out/index.html");
   REQUIRE(html.find("<section id=\"model-comparison\"") != std::string::npos);
@@ -342,4 +343,33 @@ TEST_CASE("cli: report --compare-models runs every model and records the one tha
         std::string::npos);
   CHECK(fs::exists(dir + "/out/compare_p0_force.png"));
   CHECK(fs::exists(dir + "/out/compare_p0_force.svg"));
+}
+
+TEST_CASE("cli: report embeds the animation: video with poster, GIF fallback, key frames") {
+  const std::string dir = wwtest::temp_dir("report_animation");
+  auto r = run_cli("report '" + wwtest::scene_path("en50318_2002_250.toml") +
+                   "' --set 'run.model=\"stiffness\"' --set render.width_px=320 --set render.height_px=180 "
+                   "--set render.fps=10 -o '" + dir + "/out' --quiet");
+  REQUIRE(r.code == 0);
+  const std::string html = wwtest::read_file(dir + "/out/index.html");
+  REQUIRE(html.find("<section id=\"animation\"") != std::string::npos);
+  // the section sits between the paper's figures and the engineering ones
+  CHECK(html.find("<section id=\"paper-figures\"") < html.find("<section id=\"animation\""));
+  CHECK(html.find("<section id=\"animation\"") < html.find("<section id=\"engineering-figures\""));
+  CHECK(html.find("keyframe_max_uplift.png") != std::string::npos);
+  CHECK(html.find("keyframe_support.png") != std::string::npos);
+  CHECK(html.find("No contact loss in the whole run") != std::string::npos);
+  if (wirewave::ffmpeg_available()) {
+    CHECK(html.find("<video controls loop muted playsinline preload=\"metadata\" poster=\"keyframe_max_uplift.png\"") !=
+          std::string::npos);
+    CHECK(html.find("<source src=\"animation.mp4\" type=\"video/mp4\"><img src=\"animation.gif\"") != std::string::npos);
+  } else {
+    CHECK(html.find("ffmpeg is not installed") != std::string::npos);
+  }
+  for (const std::string attr : {"src=\"", "href=\"", "poster=\""})
+    for (auto at = html.find(attr); at != std::string::npos; at = html.find(attr, at + 1)) {
+      const std::string file = html.substr(at + attr.size(), html.find('"', at + attr.size()) - at - attr.size());
+      INFO(file);
+      CHECK(fs::exists(dir + "/out/" + file));
+    }
 }

@@ -1,0 +1,99 @@
+// The animation a configuration report embeds: the follow view of the whole run, as an MP4 (and
+// a GIF for players without video), with a poster and three key frames an engineer looks for.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "wirewave/png.h"
+#include "wirewave/render.h"
+
+namespace wirewave {
+
+ReportAnimation write_report_animation(const std::string& dir, const Model& m, const Recording& rec) {
+  const RenderDesc& r = m.scene.render;
+  const double fps = r.fps;
+  const auto frames = frame_states(m, rec, fps);
+  const LineGeometry line = line_geometry(m, rec.field_x_m);
+  RenderOptions o;
+  o.view = View::Follow;
+  o.width_px = r.width_px - r.width_px % 2;
+  o.height_px = r.height_px - r.height_px % 2;
+  o.vertical_exaggeration = r.vertical_exaggeration;
+  o.speed_kmh = m.scene.run.speed_kmh;
+  o.scene_name = m.scene.name;
+  for (const auto& p : m.pantographs) o.gauge_max_N = std::max(o.gauge_max_N, 2.5 * p.static_force_N);
+
+  // the key frames: largest uplift under the leading head, first contact loss, a support passed
+  // inside the window
+  ReportAnimation a;
+  std::vector<std::pair<std::size_t, std::string>> keys;
+  {
+    // (inside the evaluation window: the end spans' anchors would always win otherwise)
+    std::size_t best = 0;
+    double most = -1e300;
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      const auto& p = frames[k].pantographs[0];
+      if (p.position_m >= line.window_start_m && p.position_m <= line.window_end_m && p.wire_uplift_m > most) {
+        most = p.wire_uplift_m;
+        best = k;
+      }
+    }
+    char caption[160];
+    std::snprintf(caption, sizeof caption, "largest contact-wire uplift under %s in the window: %.1f mm at %.2f s",
+                  frames[best].pantographs[0].name.c_str(), 1000 * frames[best].pantographs[0].wire_uplift_m,
+                  frames[best].time_s);
+    keys.push_back({best, caption});
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      const auto it = std::find_if(frames[k].pantographs.begin(), frames[k].pantographs.end(),
+                                   [](const PantographState& p) { return p.contact_force_N <= 0; });
+      if (it == frames[k].pantographs.end()) continue;
+      std::snprintf(caption, sizeof caption, "first contact loss: %s at %.1f m, %.2f s", it->name.c_str(),
+                    it->position_m, frames[k].time_s);
+      keys.push_back({k, caption});
+      break;
+    }
+    if (keys.size() == 1) keys.push_back({best, ""});  // no loss: said below, no frame
+    for (double xs : line.support_x_m)
+      if (xs > line.window_start_m && xs < line.window_end_m) {
+        const double t = (xs - m.scene.run.start_m) / m.scene.run.speed_m_s();
+        const auto k = static_cast<std::size_t>(std::clamp(std::lround(t * fps), 0L, static_cast<long>(frames.size()) - 1));
+        std::snprintf(caption, sizeof caption, "%s passing the support at %.0f m, %.2f s",
+                      frames[k].pantographs[0].name.c_str(), xs, frames[k].time_s);
+        keys.push_back({k, caption});
+        break;
+      }
+  }
+
+  // every frame into the video; the key frames as PNGs
+  FrameRenderer renderer(o.width_px, o.height_px);
+  std::unique_ptr<VideoWriter> video;
+  if (ffmpeg_available()) {
+    video = std::make_unique<VideoWriter>(dir + "/animation.mp4", o.width_px, o.height_px, fps);
+    a.video = "animation.mp4";
+    a.gif = "animation.gif";
+  } else {
+    a.note = "ffmpeg is not installed, so this report has no video (apt-get install ffmpeg); the key frames are below.";
+  }
+  const char* names[] = {"keyframe_max_uplift.png", "keyframe_contact_loss.png", "keyframe_support.png"};
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const bool key = std::any_of(keys.begin(), keys.end(), [&](const auto& kv) { return kv.first == k; });
+    if (!video && !key) continue;
+    const auto& px = renderer.render(build_draw_list(line, frames[k], o));
+    if (video) video->add(px);
+    for (std::size_t j = 0; j < keys.size(); ++j)
+      if (keys[j].first == k && !keys[j].second.empty())
+        write_png(dir + "/" + names[j], px.data(), o.width_px, o.height_px, o.width_px * 4);
+  }
+  for (std::size_t j = 0; j < keys.size(); ++j)
+    if (!keys[j].second.empty()) a.key_frames.push_back({names[j], keys[j].second});
+  if (keys[1].second.empty()) a.remark = "No contact loss in the whole run, so no key frame of one.";
+  a.poster = a.key_frames.front().file;
+  if (video) {
+    video->close();
+    gif_from_video(dir + "/animation.mp4", dir + "/animation.gif", std::min(o.width_px, 480), std::min(fps, 10.0));
+  }
+  return a;
+}
+
+}  // namespace wirewave

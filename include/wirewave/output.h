@@ -34,18 +34,25 @@ std::string supports_csv(const Recording& rec);
 /// the model has no messenger field), one row per station at each wire_shape_positions instant.
 std::string wire_shapes_csv(const Model& model, const Recording& rec);
 
+/// frames.bin bytes: every wire snapshot of the run (float32 after a one-line text header
+/// "wirewave-frames 1 STATIONS SNAPSHOTS DROPPERS MESSENGER STITCH"; then the stations as float64;
+/// then per snapshot its time as float64 and contact, messenger, stitch uplift and dropper forces
+/// as float32), for `render --from` and the report's animation from a simulate folder.
+std::string frames_bin(const Recording& rec);
+
 /// run.toml text: what made the folder (wirewave version, model, steps, wall time) and every
 /// resolved scene value, so `report --from` can tell whether the folder matches a scene.
 std::string run_toml(const Model& model, const Recording& rec);
 
 /// Write the output files of `simulate` (series.csv, metrics.json, elasticity.csv, and
-/// droppers.csv for the fe model; supports.csv, wire_shapes.csv and run.toml for `--from`) into
-/// an existing folder.
+/// droppers.csv for the fe model; supports.csv, wire_shapes.csv and run.toml for `--from`; with
+/// `frames` also frames.bin) into an existing folder.
 void write_simulation_files(const std::string& dir, const Model& model, const Recording& rec,
-                            const std::vector<std::vector<double>>& filtered, const Metrics& metrics);
+                            const std::vector<std::vector<double>>& filtered, const Metrics& metrics,
+                            bool frames = false);
 
 /// A simulate folder read back: the Recording and the filtered forces it was written from
-/// (to the precision of its CSV files).
+/// (to the precision of its CSV files; the wire snapshots from frames.bin when it is there).
 struct SimulationFiles {
   Recording rec;
   std::vector<std::vector<double>> filtered;

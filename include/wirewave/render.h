@@ -49,6 +49,9 @@ long frame_count(const Model& model, double fps);
 /// The steps whose wire field the frames need: the two around every frame time.
 std::vector<long> frame_field_steps(const Model& model, double fps);
 
+/// Whether the run kept the wire field at every step frame_field_steps(model, fps) names.
+bool has_frame_fields(const Model& model, const Recording& rec, double fps);
+
 /// The frames' states at t_k = k / fps exactly: the wire field interpolated in time between the
 /// two recorded steps around t_k, the pantographs between the two samples around it.
 std::vector<FrameState> frame_states(const Model& model, const Recording& rec, double fps);

@@ -45,10 +45,19 @@ int render(const RenderArgs& a) {
   if (a.format != "png" && !ffmpeg_available())
     throw RunError("ffmpeg is not installed (apt-get install ffmpeg): --format " + a.format + " needs it; --format png does not");
 
-  // the run, keeping the wire field around every frame time
-  const Model model = build_model(scene);
+  // the run, keeping the wire field around every frame time, or a simulate --frames folder
+  Model model;
   Recording rec;
-  {
+  if (!a.from_dir.empty()) {
+    CompletedRun run = reuse_run(a, a.from_dir);
+    model = std::move(run.model);
+    rec = std::move(run.rec);
+    if (!has_frame_fields(model, rec, fps))
+      throw scene_error({a.from_dir + "/frames.bin", 0, 0}, "--from",
+                        "the folder keeps no wire field at " + std::to_string(static_cast<int>(fps)) +
+                            " fps (simulate it with --frames and the same render.fps, or drop --from)");
+  } else {
+    model = build_model(scene);
     Progress bar(a.quiet, "simulate");
     rec = simulate(model, [&](double f) { bar(f); }, frame_field_steps(model, fps));
   }
@@ -85,9 +94,10 @@ int render(const RenderArgs& a) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!a.quiet)
     std::printf("%zu frames (%s view, %d x %d, %.6g fps, t = k / fps up to %.3f s) in %.2f s (%.1f frames/s; simulation "
-                "%.2f s); wrote %s\n",
+                "%.2f s%s); wrote %s\n",
                 frames.size(), view_name(view), o.width_px, o.height_px, fps, frames.back().time_s, wall,
-                static_cast<double>(frames.size()) / wall, rec.wall_time_s, a.out_dir.c_str());
+                static_cast<double>(frames.size()) / wall, rec.wall_time_s, a.from_dir.empty() ? "" : ", reused",
+                a.out_dir.c_str());
   return 0;
 }
 }  // namespace
@@ -102,6 +112,8 @@ void register_render(CLI::App& app, std::function<int()>& run) {
   sub->add_option("--width", args->width, "frame width in pixels (default render.width_px)");
   sub->add_option("--height", args->height, "frame height in pixels (default render.height_px)");
   sub->add_option("--format", args->format, "png (numbered frames, default), mp4 (H.264 via ffmpeg) or gif (preview)");
+  sub->add_option("--from", args->from_dir,
+                  "draw a `simulate --frames` folder of the same scene instead of running it again");
   sub->callback([&run, args] { run = [args] { return guarded([&] { return render(*args); }); }; });
 }
 

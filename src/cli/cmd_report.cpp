@@ -51,8 +51,10 @@ std::vector<ComparedModel> compare_models(const ReportArgs& args, const Complete
 }
 
 int report(const ReportArgs& args) {
-  const bool animate = !args.no_animation && args.from_dir.empty();
-  const CompletedRun run = args.from_dir.empty() ? run_scene(args, "simulate", animate) : reuse_run(args, args.from_dir);
+  const CompletedRun run =
+      args.from_dir.empty() ? run_scene(args, "simulate", !args.no_animation) : reuse_run(args, args.from_dir);
+  // from a simulate folder, the animation needs its frames (simulate --frames)
+  const bool animate = !args.no_animation && has_frame_fields(run.model, run.rec, run.scene.render.fps);
   const Metrics mt = compute_metrics(run.model, run.rec, run.filtered);
   std::string dir = args.out_dir;
   if (dir.empty()) {
@@ -81,8 +83,8 @@ void register_report(CLI::App& app, std::function<int()>& run) {
                   "reuse this `simulate` output folder instead of running (it must come from the same scene and "
                   "--set values)");
   sub->add_flag("--no-animation", args->no_animation,
-                "leave out the animation (video, GIF, key frames); --from leaves it out too, the simulate folder "
-                "keeps no frames");
+                "leave out the animation (video, GIF, key frames); with --from it needs a folder from simulate "
+                "--frames");
   sub->add_flag("--compare-models", args->compare_models,
                 "also run the scene with every model (stiffness, string_modal, fe) and compare them side by side");
   sub->callback([&run, args] { run = [args] { return guarded([&] { return report(*args); }); }; });

@@ -13,17 +13,18 @@ namespace wirewave::cli {
 namespace {
 struct SimulateArgs : SceneArgs {
   std::string out_dir;
+  bool frames = false;
 };
 
 int simulate_cmd(const SimulateArgs& args) {
-  const CompletedRun run = run_scene(args, "simulate");
+  const CompletedRun run = run_scene(args, "simulate", args.frames);
   const SceneDesc& scene = run.scene;
   const Model& m = run.model;
   const Recording& rec = run.rec;
   const auto& filtered = run.filtered;
   const Metrics mt = compute_metrics(m, rec, filtered);
   write_dir_atomically(args.out_dir,
-                       [&](const std::string& dir) { write_simulation_files(dir, m, rec, filtered, mt); });
+                       [&](const std::string& dir) { write_simulation_files(dir, m, rec, filtered, mt, args.frames); });
   if (args.quiet) return 0;
   std::printf("%s: %s model, %.1f km/h, %.2f s simulated in %.3f s (real-time factor %.0f)\n", scene.name.c_str(),
               scene.run.model.c_str(), scene.run.speed_kmh, m.duration_s(), rec.wall_time_s,
@@ -36,9 +37,9 @@ int simulate_cmd(const SimulateArgs& args) {
     std::printf("%-12s %8.1f %8.1f %9.1f %9.1f %8.1f %8.1f %7.2f %10.1f\n", p.name.c_str(), p.mean_force_N,
                 p.std_force_N, p.stat_max_force_N, p.stat_min_force_N, p.max_force_N, p.min_force_N,
                 p.contact_loss_percent, 1000 * p.max_support_uplift_m);
-  std::printf("wrote %s/{series.csv,metrics.json,elasticity.csv%s} (and supports.csv, wire_shapes.csv, run.toml "
-              "for `report --from`)\n",
-              args.out_dir.c_str(), m.fe ? ",droppers.csv" : "");
+  std::printf("wrote %s/{series.csv,metrics.json,elasticity.csv%s} (and supports.csv, wire_shapes.csv, run.toml%s "
+              "for `--from`)\n",
+              args.out_dir.c_str(), m.fe ? ",droppers.csv" : "", args.frames ? ", frames.bin" : "");
   return 0;
 }
 }  // namespace
@@ -49,6 +50,9 @@ void register_simulate(CLI::App& app, std::function<int()>& run) {
   add_scene_args(sub, *args);
   sub->add_option("-o,--output", args->out_dir, "output folder (replaced as a whole when the run succeeds)")
       ->required();
+  sub->add_flag("--frames", args->frames,
+                "also keep the wire field around every frame time (render.fps) in frames.bin, for render --from and "
+                "report --from with its animation");
   sub->callback([&run, args] { run = [args] { return guarded([&] { return simulate_cmd(*args); }); }; });
 }
 

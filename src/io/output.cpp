@@ -191,9 +191,34 @@ std::string wire_shapes_csv(const Model& m, const Recording& rec) {
   return out;
 }
 
+std::string frames_bin(const Recording& rec) {
+  const std::size_t n = rec.field_x_m.size();
+  const std::size_t nd = rec.fields.empty() ? 0 : rec.fields[0].dropper_force_N.size();
+  const bool mw = !rec.fields.empty() && rec.fields[0].messenger_m.size() == n;
+  const bool sw = !rec.fields.empty() && rec.fields[0].stitch_m.size() == n;
+  std::string out = "wirewave-frames 1 " + std::to_string(n) + " " + std::to_string(rec.fields.size()) + " " +
+                    std::to_string(nd) + " " + (mw ? "1" : "0") + " " + (sw ? "1" : "0") + "\n";
+  auto put = [&](const void* p, std::size_t bytes) { out.append(static_cast<const char*>(p), bytes); };
+  put(rec.field_x_m.data(), n * sizeof(double));
+  auto floats = [&](const std::vector<double>& v, std::size_t count) {
+    for (std::size_t i = 0; i < count; ++i) {
+      const float f = static_cast<float>(i < v.size() ? v[i] : 0.0);
+      put(&f, sizeof f);
+    }
+  };
+  for (const auto& w : rec.fields) {
+    put(&w.time_s, sizeof w.time_s);
+    floats(w.contact_m, n);
+    if (mw) floats(w.messenger_m, n);
+    if (sw) floats(w.stitch_m, n);
+    floats(w.dropper_force_N, nd);
+  }
+  return out;
+}
+
 std::string run_toml(const Model& m, const Recording& rec) {
   std::ostringstream o;
-  o << "# What made this folder; `wirewave report --from` reads it back.\n[run]\nwirewave = "
+  o << "# What made this folder; `wirewave report --from` and `render --from` read it back.\n[run]\nwirewave = "
     << json_string(version()) << "\ncommit = " << json_string(git_commit()) << "\nmodel = " << json_string(m.scene.run.model)
     << "\nsteps = " << rec.steps << "\nwall_time_s = " << num(rec.wall_time_s)
     << "\nmin_dropper_force_N = " << num(rec.min_dropper_force_N) << "\n\n# every resolved scene value\n[scene]\n";
@@ -202,8 +227,9 @@ std::string run_toml(const Model& m, const Recording& rec) {
 }
 
 void write_simulation_files(const std::string& dir, const Model& m, const Recording& rec,
-                            const std::vector<std::vector<double>>& filtered, const Metrics& mt) {
+                            const std::vector<std::vector<double>>& filtered, const Metrics& mt, bool frames) {
   write_text_file(dir + "/series.csv", series_csv(rec, filtered));
+  if (frames) write_text_file(dir + "/frames.bin", frames_bin(rec));
   write_text_file(dir + "/metrics.json", metrics_json(m, rec, mt));
   write_text_file(dir + "/elasticity.csv", elasticity_csv(m));
   if (m.fe) write_text_file(dir + "/droppers.csv", droppers_csv(m));

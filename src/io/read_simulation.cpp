@@ -2,6 +2,7 @@
 // files give the Recording to the precision they were written with.
 #include <toml++/toml.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -130,6 +131,36 @@ SimulationFiles read_simulation_files(const std::string& dir, const Model& m) {
   }
   if (supports.columns[0].size() != rec.time_s.size())
     fail(supports.path, 0, "time_s", "a different number of samples from series.csv");
+  // frames.bin, when the folder has it, holds every snapshot; else wire_shapes.csv the report's
+  const std::string frames_path = dir + "/frames.bin";
+  if (std::ifstream bin{frames_path, std::ios::binary}) {
+    std::string header;
+    std::getline(bin, header);
+    std::size_t n = 0, count = 0, nd = 0;
+    int version = 0, mw = 0, sw = 0;
+    if (std::sscanf(header.c_str(), "wirewave-frames %d %zu %zu %zu %d %d", &version, &n, &count, &nd, &mw, &sw) != 6 ||
+        version != 1)
+      fail(frames_path, 1, "header", "not a wirewave frames file (written by `wirewave simulate --frames`)");
+    rec.field_x_m.resize(n);
+    bin.read(reinterpret_cast<char*>(rec.field_x_m.data()), static_cast<std::streamsize>(n * sizeof(double)));
+    std::vector<float> buf;
+    auto floats = [&](std::vector<double>& v, std::size_t k) {
+      buf.resize(k);
+      bin.read(reinterpret_cast<char*>(buf.data()), static_cast<std::streamsize>(k * sizeof(float)));
+      v.assign(buf.begin(), buf.end());
+    };
+    for (std::size_t j = 0; j < count; ++j) {
+      WireSnapshot w;
+      bin.read(reinterpret_cast<char*>(&w.time_s), sizeof w.time_s);
+      floats(w.contact_m, n);
+      if (mw) floats(w.messenger_m, n);
+      if (sw) floats(w.stitch_m, n);
+      floats(w.dropper_force_N, nd);
+      rec.fields.push_back(std::move(w));
+    }
+    if (!bin) fail(frames_path, 0, "frames.bin", "cut short (" + std::to_string(count) + " snapshots announced)");
+    return out;
+  }
   // wire_shapes.csv: snapshots one after the other, each over the same stations
   const Table shapes = read_table(dir + "/wire_shapes.csv");
   const auto& t = shapes.column("time_s");

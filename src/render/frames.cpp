@@ -7,6 +7,7 @@
 #include "../model/fe_catenary.h"
 #include "../model/string_modal.h"
 #include "wirewave/render.h"
+#include "wirewave/simulate.h"
 
 namespace wirewave {
 
@@ -69,6 +70,11 @@ std::vector<long> frame_field_steps(const Model& m, double fps) {
   std::sort(steps.begin(), steps.end());
   steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
   return steps;
+}
+
+bool has_frame_fields(const Model& m, const Recording& rec, double fps) {
+  const auto steps = frame_field_steps(m, fps);
+  return snapshots_at_steps(m, rec, steps).size() == steps.size();
 }
 
 std::vector<FrameState> frame_states(const Model& m, const Recording& rec, double fps) {

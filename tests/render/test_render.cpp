@@ -208,3 +208,29 @@ TEST_CASE("render: MP4 through ffmpeg and a GIF preview") {
   CHECK(wwtest::read_file(dir + "/gif/preview.gif").compare(0, 6, "GIF89a") == 0);
   CHECK_FALSE(fs::exists(dir + "/gif/video.tmp.mp4"));
 }
+
+TEST_CASE("render: --from draws a simulate --frames folder and refuses one without its frames") {
+  const std::string dir = wwtest::temp_dir("render_from");
+  const std::string scene = "'" + wwtest::scene_path("en50318_2002_250.toml") +
+                            "' --set 'run.model=\"stiffness\"' --set run.end_m=400 --set render.fps=10 --quiet";
+  REQUIRE(wwtest::run_cli("simulate " + scene + " --frames -o '" + dir + "/sim'").code == 0);
+  REQUIRE(wwtest::run_cli("simulate " + scene + " -o '" + dir + "/plain'").code == 0);
+  REQUIRE(fs::exists(dir + "/sim/frames.bin"));
+  REQUIRE(wwtest::run_cli("render " + scene + " --width 320 --height 180 --from '" + dir + "/sim' -o '" + dir + "/a'")
+              .code == 0);
+  REQUIRE(wwtest::run_cli("render " + scene + " --width 320 --height 180 -o '" + dir + "/b'").code == 0);
+  std::size_t a = 0, b = 0;
+  for (const auto& e : fs::directory_iterator(dir + "/a")) a += e.path().extension() == ".png";
+  for (const auto& e : fs::directory_iterator(dir + "/b")) b += e.path().extension() == ".png";
+  CHECK(a == b);
+  CHECK(a > 50);
+  // the same frame from the folder and from a fresh run: the field went through float32 only
+  const wwtest::Image fa = wwtest::load_png(dir + "/a/frame_00030.png"), fb = wwtest::load_png(dir + "/b/frame_00030.png");
+  REQUIRE(fa.rgb.size() == fb.rgb.size());
+  long differ = 0;
+  for (std::size_t i = 0; i < fa.rgb.size(); ++i) differ += channel_distance(fa.rgb[i], fb.rgb[i]) > 8;
+  CHECK(differ < static_cast<long>(fa.rgb.size() / 1000));
+  auto r = wwtest::run_cli("render " + scene + " --from '" + dir + "/plain' -o '" + dir + "/c'");
+  CHECK(r.code == 2);
+  CHECK(r.err.find("frames.bin: error: --from: the folder keeps no wire field at 10 fps") != std::string::npos);
+}

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -54,6 +55,19 @@ std::string temp_dir(const std::string& name) {
   fs::remove_all(p);
   fs::create_directories(p);
   return p.string();
+}
+
+std::vector<std::string> page_references(const std::string& html) {
+  std::vector<std::pair<std::size_t, std::string>> found;
+  for (const std::string attr : {"src=\"", "href=\"", "poster=\""})
+    for (auto at = html.find(attr); at != std::string::npos; at = html.find(attr, at + 1)) {
+      const auto begin = at + attr.size();
+      found.emplace_back(at, html.substr(begin, html.find('"', begin) - begin));
+    }
+  std::sort(found.begin(), found.end());
+  std::vector<std::string> out;
+  for (const auto& f : found) out.push_back(f.second);
+  return out;
 }
 
 std::string read_file(const std::string& path) {

@@ -1,6 +1,7 @@
 #pragma once
 // Small shared helpers for the tests: scene texts and a command runner.
 #include <string>
+#include <vector>
 
 #include "wirewave/metrics.h"
 #include "wirewave/model.h"
@@ -39,6 +40,9 @@ CliRun run_cli(const std::string& args);
 
 /// A fresh, empty temporary folder under the build tree.
 std::string temp_dir(const std::string& name);
+
+/// The files an HTML page refers to (src, href and poster attributes), in page order.
+std::vector<std::string> page_references(const std::string& html);
 
 /// Whole file as text ("" if missing).
 std::string read_file(const std::string& path);

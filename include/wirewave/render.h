@@ -114,6 +114,7 @@ struct Hud {
   double scale_bar_px = 0;       ///< length of the horizontal scale bar
   std::string scale_bar_label;   ///< e.g. "10 m"
   double uplift_bar_px = 0;      ///< length of the vertical bar of 10 cm of uplift, magnified
+  bool dropper_legend = false;   ///< the run has dropper forces: show what their colours mean
 };
 
 /// A frame as data.

@@ -315,6 +315,7 @@ DrawList build_draw_list(const LineGeometry& g, const FrameState& st, const Rend
   hud.position_m = lead;
   hud.speed_kmh = o.speed_kmh;
   hud.exaggeration = side ? o.vertical_exaggeration : o.vertical_exaggeration / 10.0;
+  hud.dropper_legend = forces;
   for (const auto& p : st.pantographs) hud.gauges.push_back({p.name, p.contact_force_N, o.gauge_max_N, p.contact_force_N <= 0});
   if (side) {
     const double len = nice_length(0.12 * W / cam.sx);

@@ -110,6 +110,31 @@ void draw_hud(cairo_t* cr, const Hud& h, int width, int height) {
     }
     gy += 2.9 * font;
   }
+  // what the droppers' colours mean, bottom right
+  if (h.dropper_legend) {
+    const std::pair<std::uint32_t, const char*> chips[] = {{col::kDropperLow, "unloading"},
+                                                           {col::kDropperStatic, "static"},
+                                                           {col::kDropperHigh, "loading"},
+                                                           {col::kDropperSlack, "slack"}};
+    cairo_set_font_size(cr, font * 0.85);
+    double x = width - pad;
+    const double y = height - pad - 0.9 * font;
+    for (int i = 3; i >= 0; --i) {
+      cairo_text_extents_t e;
+      cairo_text_extents(cr, chips[i].second, &e);
+      x -= e.x_advance;
+      cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+      text(cr, chips[i].second, x, y, 0.0, 0.0);
+      x -= 0.9 * font;
+      set_rgb(cr, chips[i].first);
+      cairo_rectangle(cr, x, y, 0.6 * font, 0.85 * font);
+      cairo_fill(cr);
+      x -= 0.9 * font;
+    }
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    text(cr, "droppers:", x, y, 1.0, 0.0);
+    cairo_set_font_size(cr, font);
+  }
   // scale bars
   if (h.scale_bar_px > 0) {
     const double x = pad * 2, y = height - pad * 2;

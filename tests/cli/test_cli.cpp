@@ -279,16 +279,12 @@ TEST_CASE("cli: report writes a self-contained folder with every section, escape
   // offline: no external URL; every referenced file is in the folder
   CHECK(html.find("http://") == std::string::npos);
   CHECK(html.find("https://") == std::string::npos);
-  int refs = 0;
-  for (const std::string attr : {"src=\"", "href=\""})
-    for (auto at = html.find(attr); at != std::string::npos; at = html.find(attr, at + 1)) {
-      const auto end = html.find('"', at + attr.size());
-      const std::string file = html.substr(at + attr.size(), end - at - attr.size());
-      INFO(file);
-      CHECK(fs::exists(dir + "/out/" + file));
-      ++refs;
-    }
-  CHECK(refs >= 14);
+  const auto refs = wwtest::page_references(html);
+  for (const auto& file : refs) {
+    INFO(file);
+    CHECK(fs::exists(dir + "/out/" + file));
+  }
+  CHECK(refs.size() >= 14);
   // the provenance marks of the scene reach the parameter table
   CHECK(html.find("[S] EN 50318:2002 reference model") != std::string::npos);
 }
@@ -366,10 +362,8 @@ TEST_CASE("cli: report embeds the animation: video with poster, GIF fallback, ke
   } else {
     CHECK(html.find("ffmpeg is not installed") != std::string::npos);
   }
-  for (const std::string attr : {"src=\"", "href=\"", "poster=\""})
-    for (auto at = html.find(attr); at != std::string::npos; at = html.find(attr, at + 1)) {
-      const std::string file = html.substr(at + attr.size(), html.find('"', at + attr.size()) - at - attr.size());
-      INFO(file);
-      CHECK(fs::exists(dir + "/out/" + file));
-    }
+  for (const auto& file : wwtest::page_references(html)) {
+    INFO(file);
+    CHECK(fs::exists(dir + "/out/" + file));
+  }
 }

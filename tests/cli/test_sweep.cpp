@@ -79,8 +79,7 @@ TEST_CASE("sweep: one job, two jobs and three merged shards give byte-identical 
     CHECK(html.find("<a href=\"cases/case_0000/index.html\">report</a>") != std::string::npos);
     CHECK(fs::exists(dir + d + "/cases/case_0004/index.html"));
     CHECK(html.find("http") == std::string::npos);
-    for (auto at = html.find("src=\""); at != std::string::npos; at = html.find("src=\"", at + 1)) {
-      const std::string file = html.substr(at + 5, html.find('"', at + 5) - at - 5);
+    for (const auto& file : wwtest::page_references(html)) {
       INFO(file);
       CHECK(fs::exists(dir + d + "/" + file));
     }

@@ -222,11 +222,13 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
       a.y_left.label = "mean contact force Fm [N]";
       a.y_right.label = "standard deviation sd [N]";
       a.series = {series(pre + "mean_force_N", "Fm", false, 0), series(pre + "std_force_N", "sd", true, 1)};
-      for (auto& s : a.series) {
-        Series dots = s;
+      // the cases themselves as dots on the lines
+      const std::size_t lines = a.series.size();
+      for (std::size_t j = 0; j < lines; ++j) {
+        Series dots = a.series[j];
         dots.kind = Series::Kind::Markers;
         dots.label = "";
-        a.series.push_back(dots);
+        a.series.push_back(std::move(dots));
       }
       against.push_back({"p" + std::to_string(i) + "_fm_sd_vs_" + std::to_string(p), a});
       Figure b;

@@ -2,6 +2,8 @@
 // rendering-notes.md, artifacts on failure.
 #include "image.h"
 
+#include "wirewave/png.h"
+
 #include <cairo.h>
 
 #include <catch2/catch.hpp>
@@ -72,14 +74,9 @@ void check_golden(const std::string& name, const std::function<void(const std::s
   INFO(name << ": " << beyond << " pixels beyond tolerance (" << 100 * share << " %), PSNR " << psnr
             << " dB; actual image in " << actual);
   if (share > 2e-4 || psnr < 50) {
-    // a diff image beside the actual one
-    cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, a.w, a.h);
-    unsigned char* data = cairo_image_surface_get_data(s);
-    const int stride = cairo_image_surface_get_stride(s);
-    for (int y = 0; y < a.h; ++y) std::memcpy(data + y * stride, &diff.rgb[static_cast<std::size_t>(y * a.w)], 4 * a.w);
-    cairo_surface_mark_dirty(s);
-    cairo_surface_write_to_png(s, (artifacts() + "/" + name + ".diff.png").c_str());
-    cairo_surface_destroy(s);
+    // a diff image beside the actual one (0xRRGGBB words are BGRA bytes on little-endian machines)
+    wirewave::write_png(artifacts() + "/" + name + ".diff.png", reinterpret_cast<const std::uint8_t*>(diff.rgb.data()),
+                        a.w, a.h, 4 * a.w);
   }
   CHECK(share <= 2e-4);
   CHECK(psnr >= 50);

@@ -45,6 +45,7 @@ struct Figure {
   Axis x, y_left, y_right;
   std::vector<Series> series;
   std::vector<double> marks_x;  ///< dashed vertical lines at these x (e.g. the evaluation window)
+  std::vector<std::string> mark_labels;  ///< optional text at the top of each mark, same order
   std::vector<Band> bands;      ///< range chart rows (then series and axes are unused)
   std::vector<SpanRow> spans;   ///< tornado chart rows, top first, on the x axis (marks_x: the base line)
   int width_px = 900;

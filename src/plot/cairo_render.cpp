@@ -58,7 +58,8 @@ void x_grid(cairo_t* cr, const Ticks& t, Px px_of, double top, double bottom, do
 
 // dashed vertical lines at the marks (window ends, Fm +/- 3 sd, a base value)
 template <typename Px>
-void dashed_marks(cairo_t* cr, const std::vector<double>& marks, Px px_of, double top, double bottom, double font) {
+void dashed_marks(cairo_t* cr, const std::vector<double>& marks, Px px_of, double top, double bottom, double font,
+                  const std::vector<std::string>& labels = {}) {
   const double dash[] = {font / 2, font / 3};
   cairo_set_source_rgb(cr, 0.45, 0.45, 0.45);
   cairo_set_line_width(cr, 1.0);
@@ -69,6 +70,12 @@ void dashed_marks(cairo_t* cr, const std::vector<double>& marks, Px px_of, doubl
     cairo_stroke(cr);
   }
   cairo_set_dash(cr, nullptr, 0, 0);
+  // labels just right of the line, at the top of the plot area
+  cairo_set_font_size(cr, font * 0.85);
+  cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+  for (std::size_t i = 0; i < marks.size() && i < labels.size(); ++i)
+    text(cr, labels[i], std::round(px_of(marks[i])) + 0.3 * font, top + 0.3 * font, 0.0, 0.0);
+  cairo_set_font_size(cr, font);
 }
 
 // white background, the font, and the title centred over [left, right]
@@ -113,10 +120,10 @@ void draw_range_chart(const Figure& f, cairo_t* cr) {
     text(cr, value_text(b.hi), x1, y + box / 2 + 0.25 * font, 0.5, 0.0);
     cairo_set_font_size(cr, font);
     // the value
-    const double u = (b.value - b.lo) / (b.hi - b.lo), px = l.px(b, b.value);
+    const double px = l.px(b, b.value);
     set_rgb(cr, b.pass() ? 0x009E73 : 0xD55E00);
-    if (u < -0.5 || u > 1.5) {
-      const double dir = u < 0 ? -1.0 : 1.0;
+    if (px <= l.left + 0.5 || px >= l.right - 0.5) {  // off the row's scale: an arrow at its end
+      const double dir = b.value < b.lo ? -1.0 : 1.0;
       cairo_move_to(cr, px + dir * 0.6 * font, y);
       cairo_line_to(cr, px - dir * 0.3 * font, y - 0.5 * font);
       cairo_line_to(cr, px - dir * 0.3 * font, y + 0.5 * font);
@@ -188,7 +195,7 @@ void draw(const Figure& f, cairo_t* cr) {
   cairo_save(cr);
   cairo_rectangle(cr, l.left, l.top, l.right - l.left, l.bottom - l.top);
   cairo_clip(cr);
-  dashed_marks(cr, f.marks_x, [&](double v) { return l.px_x(v); }, l.top, l.bottom, font);
+  dashed_marks(cr, f.marks_x, [&](double v) { return l.px_x(v); }, l.top, l.bottom, font, f.mark_labels);
   int next = 0;
   std::vector<unsigned> colors;
   for (const auto& s : f.series) {

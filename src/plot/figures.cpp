@@ -131,6 +131,7 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
       }
       f.series = {b};
       f.marks_x = {mean - 3 * sd, mean, mean + 3 * sd};
+      f.mark_labels = {"Fm - 3 sd", "Fm", "Fm + 3 sd"};
       out.push_back({"p" + std::to_string(i) + "_force_histogram", f});
     }
     {
@@ -155,8 +156,12 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
       f.series = {sp};
       const double v = m.scene.run.speed_m_s();
       f.marks_x = {v / L};
+      f.mark_labels = {"span passing"};
       const auto& p = m.scene.catenary.droppers.positions_m;
-      if (p.size() > 1) f.marks_x.push_back(v / ((p.back() - p.front()) / static_cast<double>(p.size() - 1)));
+      if (p.size() > 1) {
+        f.marks_x.push_back(v / ((p.back() - p.front()) / static_cast<double>(p.size() - 1)));
+        f.mark_labels.push_back("dropper passing");
+      }
       out.push_back({"p" + std::to_string(i) + "_force_spectrum", f});
     }
   }

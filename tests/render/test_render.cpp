@@ -234,3 +234,24 @@ TEST_CASE("render: --from draws a simulate --frames folder and refuses one witho
   CHECK(r.code == 2);
   CHECK(r.err.find("frames.bin: error: --from: the folder keeps no wire field at 10 fps") != std::string::npos);
 }
+
+TEST_CASE("render: every model animates: fe and string_modal with their dropper forces, stiffness on its static line") {
+  const std::string dir = wwtest::temp_dir("render_models");
+  for (const char* model : {"stiffness", "string_modal", "fe"}) {
+    INFO(model);
+    const std::string out = dir + "/" + model;
+    REQUIRE(wwtest::run_cli("render '" + wwtest::scene_path("en50318_2002_250.toml") + "' --set 'run.model=\"" + model +
+                            "\"' --set run.end_m=400 --fps 5 --width 320 --height 180 --quiet -o '" + out + "'")
+                .code == 0);
+    const wwtest::Image f = wwtest::load_png(out + "/frame_00015.png");
+    REQUIRE(f.w == 320);
+    // droppers off their static colour appear only where the model computes dropper forces
+    long loaded = 0;
+    for (unsigned c : f.rgb)
+      loaded += channel_distance(c, frame_colour::kDropperLow) < 40 || channel_distance(c, frame_colour::kDropperHigh) < 40;
+    if (std::string(model) == "stiffness")
+      CHECK(loaded < 30);  // the legend is not drawn either: no dropper forces
+    else
+      CHECK(loaded > 30);
+  }
+}

@@ -19,6 +19,9 @@ Recording simulate(const Model& model, const ProgressFn& progress = {}, const st
 /// window's start, thirds and end [m].
 std::vector<double> wire_shape_positions(const Model& model);
 
+/// The recorded wire snapshot at step k, or nullptr if the run did not keep one.
+const WireSnapshot* snapshot_at_step(const Model& model, const Recording& rec, long step);
+
 /// The recorded wire snapshots at these steps (those the run kept), in step order.
 std::vector<const WireSnapshot*> snapshots_at_steps(const Model& model, const Recording& rec,
                                                     const std::vector<long>& steps);

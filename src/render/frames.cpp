@@ -82,13 +82,11 @@ std::vector<FrameState> frame_states(const Model& m, const Recording& rec, doubl
   const long n = frame_count(m, fps);
   // the recorded snapshots by step
   auto snapshot = [&](long step) -> const WireSnapshot& {
-    const double t = m.time_step_s * static_cast<double>(step);
-    const auto it = std::lower_bound(rec.fields.begin(), rec.fields.end(), t - 0.25 * m.time_step_s,
-                                     [](const WireSnapshot& w, double x) { return w.time_s < x; });
-    if (it == rec.fields.end() || std::abs(it->time_s - t) > 0.25 * m.time_step_s)
+    const WireSnapshot* w = snapshot_at_step(m, rec, step);
+    if (!w)
       throw std::logic_error("the run did not keep the wire field at step " + std::to_string(step) +
                              " (simulate with frame_field_steps)");
-    return *it;
+    return *w;
   };
   for (long k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) / fps;  // exact, never accumulated

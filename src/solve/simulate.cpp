@@ -138,17 +138,18 @@ std::vector<double> wire_shape_positions(const Model& m) {
   return {w0, w0 + (w1 - w0) / 3, w0 + 2 * (w1 - w0) / 3, w1};
 }
 
+const WireSnapshot* snapshot_at_step(const Model& m, const Recording& rec, long step) {
+  const double t = m.time_step_s * static_cast<double>(step);
+  const auto it = std::lower_bound(rec.fields.begin(), rec.fields.end(), t - 0.25 * m.time_step_s,
+                                   [](const WireSnapshot& w, double x) { return w.time_s < x; });
+  return it != rec.fields.end() && std::abs(it->time_s - t) <= 0.25 * m.time_step_s ? &*it : nullptr;
+}
+
 std::vector<const WireSnapshot*> snapshots_at_steps(const Model& m, const Recording& rec,
                                                     const std::vector<long>& steps) {
   std::vector<const WireSnapshot*> out;
-  for (long k : steps) {
-    const double t = m.time_step_s * static_cast<double>(k);
-    const auto it = std::lower_bound(rec.fields.begin(), rec.fields.end(), t - 0.25 * m.time_step_s,
-                                     [](const WireSnapshot& w, double x) { return w.time_s < x; });
-    if (it != rec.fields.end() && std::abs(it->time_s - t) <= 0.25 * m.time_step_s &&
-        (out.empty() || out.back() != &*it))
-      out.push_back(&*it);
-  }
+  for (long k : steps)
+    if (const WireSnapshot* w = snapshot_at_step(m, rec, k); w && (out.empty() || out.back() != w)) out.push_back(w);
   return out;
 }
 

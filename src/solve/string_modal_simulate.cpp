@@ -3,9 +3,11 @@
 // (eq. (1)-(4)) advance by the central difference (eq. (13)); the contact is checked at every
 // step; with two or more pantographs each is solved in turn with the others' forces frozen.
 #include <Eigen/Dense>
+#include <unsupported/Eigen/FFT>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <complex>
 #include <memory>
 #include <sstream>
 
@@ -136,19 +138,34 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
         }
     record(k);
   };
-  // the wire field on the static model's stations: both strings' modes, plus the left-out
-  // modes' static answer under each head on the contact wire
+  // the wire field on the static model's stations: both strings' modes, summed on a fine uniform
+  // grid by one FFT per string (a sine series is the imaginary part of a DFT), then read at the
+  // stations by linear interpolation (8 grid points or more per shortest mode's wavelength)
   rec.field_x_m = m.statics->mesh().x_m;
+  std::size_t fft_n = 2;
+  while (fft_n < 16 * static_cast<std::size_t>(N)) fft_n *= 2;
+  const std::size_t grid = fft_n / 2;  // points j = 0 .. grid span the length: x = j L / grid
+  Eigen::FFT<double> fft;
+  std::vector<double> padded(fft_n, 0.0);
+  std::vector<std::complex<double>> spectrum;
+  auto field_at_stations = [&](const std::vector<double>& q, std::vector<double>& out) {
+    // sum_k q_k sin(k pi j / grid) = -Im sum_k q_k exp(-2 pi i k j / fft_n)
+    std::copy(q.begin(), q.end(), padded.begin() + 1);
+    fft.fwd(spectrum, padded);
+    for (double x : rec.field_x_m) {
+      const double u = std::clamp(x / sm.contact.length_m, 0.0, 1.0) * static_cast<double>(grid);
+      const std::size_t j = std::min(grid - 1, static_cast<std::size_t>(u));
+      const double a = u - static_cast<double>(j);
+      out.push_back(-((1 - a) * spectrum[j].imag() + a * spectrum[j + 1].imag()));
+    }
+  };
   auto snapshot = [&](long k) {
     WireSnapshot w;
     w.time_s = dt * k;
-    std::vector<double> shape(static_cast<std::size_t>(N));
-    for (double x : rec.field_x_m) {
-      string_mode_shapes(x, sm.contact.length_m, N, 0.0, shape.data());
-      w.contact_m.push_back(dot(cw.q, shape));
-      if (Nm == N) w.messenger_m.push_back(dot(mw.q, shape));
-    }
-    for (std::size_t d = 0; d < nd; ++d) w.dropper_force_N.push_back(slack[d] ? 0.0 : sm.droppers[d].static_tension_N + dn[d]);
+    field_at_stations(cw.q, w.contact_m);
+    if (Nm == N) field_at_stations(mw.q, w.messenger_m);
+    // a slack dropper's change dn cancels its static tension
+    for (std::size_t d = 0; d < nd; ++d) w.dropper_force_N.push_back(sm.droppers[d].static_tension_N + dn[d]);
     rec.fields.push_back(std::move(w));
   };
   run_time_loop(

@@ -73,6 +73,7 @@ add_library(wirewave_lib
   src/io/output.cpp
   src/io/read_simulation.cpp
   src/io/png.cpp
+  src/io/csv.cpp
   src/render/frames.cpp
   src/render/draw_list.cpp
   src/render/gl_backend.cpp

@@ -19,6 +19,16 @@ struct PantographMetrics {
   long samples = 0;                                   ///< samples inside the window
 };
 
+/// One statistic of a pantograph, by the name metrics.json gives it.
+struct NamedStatistic {
+  const char* name;
+  double (*value)(const PantographMetrics&);
+};
+
+/// Every per-pantograph statistic in metrics.json order: the one list metrics.json, a study's
+/// results.csv and the validation ranges name them by.
+const std::vector<NamedStatistic>& pantograph_statistics();
+
 /// Elasticity over a part of the line: extremes and uniformity (e_max - e_min) / (e_max + e_min).
 struct ElasticityStats {
   double max_m_N = 0, min_m_N = 0, uniformity = 0;

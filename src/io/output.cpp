@@ -117,12 +117,9 @@ std::string metrics_json(const Model& m, const Recording& rec, const Metrics& mt
     << ",\n               \"elasticity_uniformity\": " << num(mt.elasticity.uniformity) << "},\n  \"pantographs\": [\n";
   for (std::size_t i = 0; i < mt.pantographs.size(); ++i) {
     const auto& p = mt.pantographs[i];
-    o << "    {\"name\": " << json_string(p.name) << ", \"mean_force_N\": " << num(p.mean_force_N)
-      << ", \"std_force_N\": " << num(p.std_force_N) << ",\n     \"stat_max_force_N\": " << num(p.stat_max_force_N)
-      << ", \"stat_min_force_N\": " << num(p.stat_min_force_N) << ",\n     \"max_force_N\": " << num(p.max_force_N)
-      << ", \"min_force_N\": " << num(p.min_force_N)
-      << ",\n     \"contact_loss_percent\": " << num(p.contact_loss_percent)
-      << ", \"max_support_uplift_m\": " << num(p.max_support_uplift_m) << ", \"window_samples\": " << p.samples << "}"
+    o << "    {\"name\": " << json_string(p.name);
+    for (const auto& st : pantograph_statistics()) o << ", \"" << st.name << "\": " << num(st.value(p));
+    o << "}"
       << (i + 1 < mt.pantographs.size() ? "," : "") << "\n";
   }
   o << "  ]\n}\n";

@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "csv.h"
 #include "wirewave/error.h"
 #include "wirewave/output.h"
 
@@ -31,15 +32,6 @@ struct Table {
   }
 };
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) cells.push_back(cell);
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
-
 Table read_table(const std::string& path) {
   std::ifstream in(path);
   if (!in) fail(path, 0, "--from", "file missing (expected the output folder of `wirewave simulate`)");
@@ -47,10 +39,10 @@ Table read_table(const std::string& path) {
   t.path = path;
   std::string line;
   if (!std::getline(in, line)) fail(path, 1, "header", "empty file (expected a header row)");
-  t.header = split(line);
+  t.header = csv_split(line);
   t.columns.resize(t.header.size());
   for (int n = 2; std::getline(in, line); ++n) {
-    const auto cells = split(line);
+    const auto cells = csv_split(line);
     if (cells.size() != t.header.size())
       fail(path, n, "row", std::to_string(cells.size()) + " cells (the header has " + std::to_string(t.header.size()) + ")");
     for (std::size_t c = 0; c < cells.size(); ++c) {

@@ -30,6 +30,22 @@ std::vector<std::vector<double>> filtered_forces(const Model& m, const Recording
   return out;
 }
 
+const std::vector<NamedStatistic>& pantograph_statistics() {
+  using P = const PantographMetrics&;
+  static const std::vector<NamedStatistic> list = {
+      {"mean_force_N", [](P p) { return p.mean_force_N; }},
+      {"std_force_N", [](P p) { return p.std_force_N; }},
+      {"stat_max_force_N", [](P p) { return p.stat_max_force_N; }},
+      {"stat_min_force_N", [](P p) { return p.stat_min_force_N; }},
+      {"max_force_N", [](P p) { return p.max_force_N; }},
+      {"min_force_N", [](P p) { return p.min_force_N; }},
+      {"contact_loss_percent", [](P p) { return p.contact_loss_percent; }},
+      {"max_support_uplift_m", [](P p) { return p.max_support_uplift_m; }},
+      {"window_samples", [](P p) { return static_cast<double>(p.samples); }},
+  };
+  return list;
+}
+
 Metrics compute_metrics(const Model& m, const Recording& rec, const std::vector<std::vector<double>>& filtered) {
   Metrics out;
   const double x0 = m.scene.analysis.window_start_m, x1 = m.scene.analysis.window_end_m;

@@ -36,14 +36,9 @@ std::optional<ValidationCase> validation_case_of(const SceneDesc& scene) {
 }
 
 double statistic_value(const PantographMetrics& p, const std::string& s) {
-  if (s == "mean_force_N") return p.mean_force_N;
-  if (s == "std_force_N") return p.std_force_N;
-  if (s == "stat_max_force_N") return p.stat_max_force_N;
-  if (s == "stat_min_force_N") return p.stat_min_force_N;
-  if (s == "max_force_N") return p.max_force_N;
-  if (s == "min_force_N") return p.min_force_N;
   if (s == "max_support_uplift_mm") return 1000.0 * p.max_support_uplift_m;
-  if (s == "contact_loss_percent") return p.contact_loss_percent;
+  for (const auto& st : pantograph_statistics())
+    if (s == st.name) return st.value(p);
   throw std::invalid_argument("unknown statistic " + s);
 }
 

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "../io/csv.h"
 #include "wirewave/error.h"
 #include "wirewave/output.h"
 #include "wirewave/plots.h"
@@ -23,23 +24,10 @@
 namespace wirewave {
 
 namespace {
-// the statistics of metrics.json, in its order
-const char* const kStatistics[] = {"mean_force_N",         "std_force_N", "stat_max_force_N", "stat_min_force_N",
-                                   "max_force_N",          "min_force_N", "contact_loss_percent",
-                                   "max_support_uplift_m", "window_samples"};
-
 std::string num(double x) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.10g", x);
   return buf;
-}
-
-// one CSV cell, quoted only when it must be (so merged shards come out byte-identical)
-std::string csv_cell(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string o = "\"";
-  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return o + "\"";
 }
 
 std::string case_name(int index) {
@@ -63,15 +51,7 @@ CaseResult run_case(const Study& st, const StudyCase& c, const std::string& dir,
     if (case_report) write_report(dir + "/cases/" + case_name(c.index), m, rec, filtered, mt);
     const auto checks = quality_checks(m, mt);
     for (const auto& p : mt.pantographs) {
-      r.values.push_back(num(p.mean_force_N));
-      r.values.push_back(num(p.std_force_N));
-      r.values.push_back(num(p.stat_max_force_N));
-      r.values.push_back(num(p.stat_min_force_N));
-      r.values.push_back(num(p.max_force_N));
-      r.values.push_back(num(p.min_force_N));
-      r.values.push_back(num(p.contact_loss_percent));
-      r.values.push_back(num(p.max_support_uplift_m));
-      r.values.push_back(std::to_string(p.samples));
+      for (const auto& s : pantograph_statistics()) r.values.push_back(num(s.value(p)));
       bool pass = true;
       for (const auto& q : checks)
         if (q.pantograph == p.name) pass = pass && q.pass;
@@ -121,7 +101,7 @@ std::vector<std::string> results_header(const Study& st) {
   for (const auto& p : st.parameters) h.push_back(p.key);
   for (int i = 0; i < st.pantographs; ++i) {
     const std::string pre = "p" + std::to_string(i) + "_";
-    for (const char* s : kStatistics) h.push_back(pre + s);
+    for (const auto& s : pantograph_statistics()) h.push_back(pre + s.name);
     h.push_back(pre + "quality");
   }
   return h;

@@ -10,6 +10,7 @@
 #include <map>
 #include <sstream>
 
+#include "../io/csv.h"
 #include "wirewave/figure.h"
 #include "wirewave/output.h"
 #include "wirewave/report.h"
@@ -21,32 +22,6 @@ namespace wirewave {
 namespace fs = std::filesystem;
 
 namespace {
-// split one CSV record (quotes as results_csv writes them)
-std::vector<std::string> parse_record(const std::string& line) {
-  std::vector<std::string> cells(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        cells.back() += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        cells.back() += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      cells.emplace_back();
-    } else {
-      cells.back() += c;
-    }
-  }
-  return cells;
-}
-
 bool number(const std::string& s, double* out) {
   if (s.empty()) return false;
   char* end = nullptr;
@@ -133,13 +108,13 @@ std::vector<ResultRow> read_results_csv(const std::string& path, std::vector<std
   if (!in) throw scene_error({path, 0, 0}, "results.csv", "missing (expected the output folder of `wirewave sweep`)");
   std::string line;
   std::getline(in, line);
-  *header = parse_record(line);
+  *header = csv_split(line);
   if (header->size() < 3 || (*header)[0] != "case")
     throw scene_error({path, 1, 1}, "header", "not a results.csv header (case,status,message,...)");
   std::vector<ResultRow> rows;
   for (int n = 2; std::getline(in, line); ++n) {
     ResultRow r;
-    r.cells = parse_record(line);
+    r.cells = csv_split(line);
     double idx = 0;
     if (r.cells.size() != header->size() || !number(r.cells[0], &idx))
       throw scene_error({path, n, 1}, "row", std::to_string(r.cells.size()) + " cells (the header has " +

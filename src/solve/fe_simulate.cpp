@@ -342,13 +342,13 @@ Recording run_fe(const Model& m, const ProgressFn& progress, const std::vector<l
   // the force each dropper carries: its linear tension when taut, nothing when slack
   const auto& droppers = fe.droppers();
   rec.min_dropper_force_N = 1e300;
+  auto dropper_force = [&](std::size_t d) {
+    return slack[d] ? 0.0
+                    : droppers[d].static_tension_N + droppers[d].stiffness_N_m * dropper_vector(droppers[d], B).dot(u);
+  };
   auto dropper_forces = [&]() {
-    for (std::size_t d = 0; d < droppers.size(); ++d) {
-      const double f =
-          slack[d] ? 0.0
-                   : droppers[d].static_tension_N + droppers[d].stiffness_N_m * dropper_vector(droppers[d], B).dot(u);
-      rec.min_dropper_force_N = std::min(rec.min_dropper_force_N, f);
-    }
+    for (std::size_t d = 0; d < droppers.size(); ++d)
+      rec.min_dropper_force_N = std::min(rec.min_dropper_force_N, dropper_force(d));
   };
 
   // the wire field: contact-wire and messenger displacement unknowns at every station
@@ -361,10 +361,7 @@ Recording run_fe(const Model& m, const ProgressFn& progress, const std::vector<l
       w.messenger_m.push_back(u[st * static_cast<std::size_t>(B) + MW_W]);
       if (B == 6) w.stitch_m.push_back(u[st * static_cast<std::size_t>(B) + SW_W]);
     }
-    for (std::size_t d = 0; d < droppers.size(); ++d)
-      w.dropper_force_N.push_back(slack[d] ? 0.0
-                                           : droppers[d].static_tension_N +
-                                                 droppers[d].stiffness_N_m * dropper_vector(droppers[d], B).dot(u));
+    for (std::size_t d = 0; d < droppers.size(); ++d) w.dropper_force_N.push_back(dropper_force(d));
     rec.fields.push_back(std::move(w));
   };
 

@@ -86,6 +86,10 @@ struct RenderOptions {
   double gauge_max_N = 300;  ///< the force gauges' full scale
 };
 
+/// The options a scene's [render] table gives: size, exaggeration, speed and name on the HUD, and
+/// the gauges' full scale (300 N, or 2.5 times the largest static force).
+RenderOptions render_options(const SceneDesc& scene, View view);
+
 /// The colours a frame uses (0xRRGGBB), so tests can look for them.
 namespace frame_colour {
 inline constexpr std::uint32_t kBackground = 0xF5F7FA, kContactWire = 0xB35A00, kMessenger = 0x1F4E8C,
@@ -166,6 +170,9 @@ class VideoWriter {
 
 /// Whether ffmpeg is on the PATH.
 bool ffmpeg_available();
+
+/// Throw RunError naming what needs ffmpeg and how to install it, when it is not on the PATH.
+void require_ffmpeg(const std::string& what_needs_it);
 
 /// The animation of a report, written into `dir`: every frame of the run at the scene's render
 /// settings (follow view) as an MP4 with a GIF fallback (when ffmpeg is there), a poster, and key

@@ -35,12 +35,7 @@ int bench_render(const BenchArgs& args) {
   const Recording rec = simulate(m, {}, frame_field_steps(m, fps));
   const auto frames = frame_states(m, rec, fps);
   const LineGeometry line = line_geometry(m, rec.field_x_m);
-  RenderOptions o;
-  o.width_px = scene.render.width_px;
-  o.height_px = scene.render.height_px;
-  o.vertical_exaggeration = scene.render.vertical_exaggeration;
-  o.speed_kmh = scene.run.speed_kmh;
-  o.scene_name = scene.name;
+  RenderOptions o = render_options(scene, View::Follow);
   FrameRenderer renderer(o.width_px, o.height_px);
   std::printf("renderer                 %s, %d x %d, 4x MSAA\n", renderer.gl_description().c_str(), o.width_px,
               o.height_px);

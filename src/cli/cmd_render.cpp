@@ -33,17 +33,12 @@ int render(const RenderArgs& a) {
   if (a.format != "png" && a.format != "mp4" && a.format != "gif")
     throw scene_error({"--format", 0, 0}, "--format", "'" + a.format + "' is not allowed (one of png, mp4, gif)");
   const double fps = a.fps > 0 ? a.fps : scene.render.fps;
-  RenderOptions o;
-  o.view = view;
-  o.width_px = a.width > 0 ? a.width : scene.render.width_px;
-  o.height_px = a.height > 0 ? a.height : scene.render.height_px;
-  o.vertical_exaggeration = scene.render.vertical_exaggeration;
-  o.speed_kmh = scene.run.speed_kmh;
-  o.scene_name = scene.name;
+  RenderOptions o = render_options(scene, view);
+  if (a.width > 0) o.width_px = a.width;
+  if (a.height > 0) o.height_px = a.height;
   if (a.format != "png" && (o.width_px % 2 || o.height_px % 2))
     throw scene_error({"--width", 0, 0}, "--width/--height", "H.264 needs an even width and height");
-  if (a.format != "png" && !ffmpeg_available())
-    throw RunError("ffmpeg is not installed (apt-get install ffmpeg): --format " + a.format + " needs it; --format png does not");
+  if (a.format != "png") require_ffmpeg("--format " + a.format);  // before the run, not after
 
   // the run, keeping the wire field around every frame time, or a simulate --frames folder
   Model model;
@@ -63,7 +58,6 @@ int render(const RenderArgs& a) {
   }
   const auto frames = frame_states(model, rec, fps);
   const LineGeometry line = line_geometry(model, rec.field_x_m);
-  for (const auto& p : scene.pantographs) o.gauge_max_N = std::max(o.gauge_max_N, 2.5 * p.static_force_N);
 
   // draw every frame, write PNGs or feed the video
   const auto start = std::chrono::steady_clock::now();

@@ -142,6 +142,18 @@ double nice_length(double approx) {
 }
 }  // namespace
 
+RenderOptions render_options(const SceneDesc& scene, View view) {
+  RenderOptions o;
+  o.view = view;
+  o.width_px = scene.render.width_px;
+  o.height_px = scene.render.height_px;
+  o.vertical_exaggeration = scene.render.vertical_exaggeration;
+  o.speed_kmh = scene.run.speed_kmh;
+  o.scene_name = scene.name;
+  for (const auto& p : scene.pantographs) o.gauge_max_N = std::max(o.gauge_max_N, 2.5 * p.static_force_N);
+  return o;
+}
+
 DrawList build_draw_list(const LineGeometry& g, const FrameState& st, const RenderOptions& o) {
   DrawList dl;
   dl.width = o.width_px;

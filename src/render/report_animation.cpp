@@ -11,18 +11,12 @@
 namespace wirewave {
 
 ReportAnimation write_report_animation(const std::string& dir, const Model& m, const Recording& rec) {
-  const RenderDesc& r = m.scene.render;
-  const double fps = r.fps;
+  const double fps = m.scene.render.fps;
   const auto frames = frame_states(m, rec, fps);
   const LineGeometry line = line_geometry(m, rec.field_x_m);
-  RenderOptions o;
-  o.view = View::Follow;
-  o.width_px = r.width_px - r.width_px % 2;
-  o.height_px = r.height_px - r.height_px % 2;
-  o.vertical_exaggeration = r.vertical_exaggeration;
-  o.speed_kmh = m.scene.run.speed_kmh;
-  o.scene_name = m.scene.name;
-  for (const auto& p : m.pantographs) o.gauge_max_N = std::max(o.gauge_max_N, 2.5 * p.static_force_N);
+  RenderOptions o = render_options(m.scene, View::Follow);
+  o.width_px -= o.width_px % 2;  // H.264 needs even sizes
+  o.height_px -= o.height_px % 2;
 
   // the key frames: largest uplift under the leading head, first contact loss, a support passed
   // inside the window

@@ -20,8 +20,13 @@ std::string quoted(const std::string& s) {
 
 bool ffmpeg_available() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
 
+void require_ffmpeg(const std::string& what) {
+  if (!ffmpeg_available())
+    throw RunError("ffmpeg is not installed (apt-get install ffmpeg), and " + what + " needs it; --format png does not");
+}
+
 VideoWriter::VideoWriter(const std::string& path, int w, int h, double fps) : path_(path) {
-  if (!ffmpeg_available()) throw RunError("ffmpeg is not installed (apt-get install ffmpeg), so no MP4 or GIF; --format png needs none");
+  require_ffmpeg("the video " + path);
   if (w % 2 || h % 2) throw RunError("H.264 needs an even width and height (got " + std::to_string(w) + " x " + std::to_string(h) + ")");
   std::signal(SIGPIPE, SIG_IGN);  // a dying ffmpeg must give an error, not kill us
   char cmd[512];
@@ -52,7 +57,7 @@ void VideoWriter::close() {
 }
 
 void gif_from_video(const std::string& mp4, const std::string& gif, int width, double fps) {
-  if (!ffmpeg_available()) throw RunError("ffmpeg is not installed (apt-get install ffmpeg), so no GIF");
+  require_ffmpeg("the GIF " + gif);
   char cmd[768];
   std::snprintf(cmd, sizeof cmd,
                 "ffmpeg -y -loglevel error -i %s -vf \"fps=%.6g,scale=%d:-1:flags=lanczos,split[a][b];[a]palettegen=max_"

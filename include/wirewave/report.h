@@ -38,7 +38,7 @@ struct ReportTiming {
 struct ComparedModel {
   std::string model;  ///< run.model
   std::string error;  ///< why the run failed or was refused ("" when it ran)
-  Recording rec;
+  Recording rec;      ///< its pantograph traces and wall time (no wire snapshots)
   std::vector<std::vector<double>> filtered;
   Metrics metrics;
   double simulated_s = 0;  ///< simulated duration [s]

@@ -17,29 +17,27 @@ struct ReportArgs : SceneArgs {
 };
 
 // the scene with every model: the report's own run where the model is the scene's, a fresh
-// run with run.model replaced otherwise; a model that refuses the scene or fails is recorded
-std::vector<ComparedModel> compare_models(const ReportArgs& args, const CompletedRun& own) {
+// run with run.model replaced otherwise; a model that refuses the scene or fails is recorded.
+// Each keeps its traces only (the figures overlay them), not the wire snapshots.
+std::vector<ComparedModel> compare_models(const ReportArgs& args, const CompletedRun& own, const Metrics& own_metrics) {
   std::vector<ComparedModel> out;
   for (const char* model : {"stiffness", "string_modal", "fe"}) {
     ComparedModel c;
     c.model = model;
     try {
-      if (own.scene.run.model == model) {
-        c.rec = own.rec;
-        c.filtered = own.filtered;
-        c.metrics = compute_metrics(own.model, own.rec, own.filtered);
-        c.simulated_s = own.model.duration_s();
-        c.dofs = own.model.dofs();
-      } else {
+      CompletedRun fresh;
+      if (own.scene.run.model != model) {
         SceneArgs other = args;
         other.sets.push_back(std::string("run.model=\"") + model + "\"");
-        const CompletedRun run = run_scene(other, model);
-        c.rec = run.rec;
-        c.filtered = run.filtered;
-        c.metrics = compute_metrics(run.model, run.rec, run.filtered);
-        c.simulated_s = run.model.duration_s();
-        c.dofs = run.model.dofs();
+        fresh = run_scene(other, model);
       }
+      const CompletedRun& run = own.scene.run.model == model ? own : fresh;
+      c.rec.pantographs = run.rec.pantographs;
+      c.rec.wall_time_s = run.rec.wall_time_s;
+      c.filtered = run.filtered;
+      c.metrics = &run == &own ? own_metrics : compute_metrics(run.model, run.rec, run.filtered);
+      c.simulated_s = run.model.duration_s();
+      c.dofs = run.model.dofs();
     } catch (const SceneError& e) {
       c.error = e.problems().empty() ? e.what() : e.problems().front().key + ": " + e.problems().front().message;
     } catch (const RunError& e) {
@@ -61,7 +59,7 @@ int report(const ReportArgs& args) {
     std::string stem = run.scene.source_path.substr(run.scene.source_path.find_last_of('/') + 1);
     dir = "reports/" + stem.substr(0, stem.rfind('.'));
   }
-  const auto compared = args.compare_models ? compare_models(args, run) : std::vector<ComparedModel>{};
+  const auto compared = args.compare_models ? compare_models(args, run, mt) : std::vector<ComparedModel>{};
   AnimationMaker animation;
   if (animate) animation = [&](const std::string& d) { return write_report_animation(d, run.model, run.rec); };
   const ReportTiming t = write_report(dir, run.model, run.rec, run.filtered, mt, compared, animation);

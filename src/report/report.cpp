@@ -96,8 +96,6 @@ std::string figure_html(const NamedFigure& f) {
 }
 
 namespace {
-void figure_html(std::ostringstream& o, const NamedFigure& f) { o << figure_html(f); }
-
 // the animation: the video with its poster, the GIF where video does not play, the key frames
 std::string animation_html(const ReportAnimation& a) {
   std::ostringstream o;
@@ -156,7 +154,7 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
     o << "<p id=\"validation\"><b>EN 50318:2002 validation:</b> " << inside << " of " << checked.size()
       << " statistics of the leading pantograph inside the reference ranges (" << html_escape(vc->source) << ").</p>\n";
     for (const auto& f : figures)
-      if (f.group == FigureGroup::Verdict) figure_html(o, f);
+      if (f.group == FigureGroup::Verdict) o << figure_html(f);
   }
   o << "</section>\n";
   // metrics
@@ -175,13 +173,13 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
   // the paper's figures, then the engineering ones
   o << "<section id=\"paper-figures\"><h2>The paper's figures</h2>\n";
   for (const auto& f : figures)
-    if (f.group == FigureGroup::Paper) figure_html(o, f);
+    if (f.group == FigureGroup::Paper) o << figure_html(f);
   o << "</section>\n";
   const std::string page_head = o.str();  // the animation section goes here, once it is made
   o.str("");
   o << "<section id=\"engineering-figures\"><h2>Engineering figures</h2>\n";
   for (const auto& f : figures)
-    if (f.group == FigureGroup::Engineering) figure_html(o, f);
+    if (f.group == FigureGroup::Engineering) o << figure_html(f);
   o << "</section>\n";
   // the same scene with every model
   if (!compared.empty()) {
@@ -206,7 +204,7 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
           << num(c.simulated_s / std::max(c.rec.wall_time_s, 1e-9), 3) << "</td></tr>\n";
     }
     o << "</table>\n";
-    for (const auto& f : comparison) figure_html(o, f);
+    for (const auto& f : comparison) o << figure_html(f);
     o << "</section>\n";
   }
   // the catenary
@@ -224,7 +222,7 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
     << " mm/N</td></tr><tr><th>elasticity uniformity</th><td class=\"n\">" << num(mt.elasticity.uniformity, 3)
     << "</td></tr></table>\n";
   for (const auto& f : figures)
-    if (f.group == FigureGroup::Catenary) figure_html(o, f);
+    if (f.group == FigureGroup::Catenary) o << figure_html(f);
   if (m.fe) {
     o << "<table><tr><th>span</th><th>position [m]</th><th>length [m]</th><th>static tension [N]</th></tr>\n";
     for (const auto& d : m.fe->droppers())

@@ -81,9 +81,22 @@ TEST_CASE("render: frame times are k / fps exactly and the count follows from th
   // the head position follows x = start + v t at the frame time, not at a step
   CHECK(frames[101].pantographs[0].position_m ==
         Approx(m.scene.run.start_m + m.scene.run.speed_m_s() * 101.0 / 30.0).margin(1e-9));
-  // the interpolated field lies between its two recorded steps
+  // a frame between two steps: its field is the linear blend of the two kept snapshots, with the
+  // weight of its time between theirs (1/30 s is not a multiple of the 0.2 ms step)
   const double t = frames[7].time_s, s = t / m.time_step_s;
-  REQUIRE(s != std::floor(s));
+  const long k0 = static_cast<long>(std::floor(s));
+  REQUIRE(s - static_cast<double>(k0) > 0.01);
+  const WireSnapshot* a = snapshot_at_step(m, rec, k0);
+  const WireSnapshot* b = snapshot_at_step(m, rec, k0 + 1);
+  REQUIRE(a);
+  REQUIRE(b);
+  const double w = s - static_cast<double>(k0);
+  double moved = 0;
+  for (std::size_t j = 0; j < a->contact_m.size(); ++j) {
+    CHECK(frames[7].contact_m[j] == Approx((1 - w) * a->contact_m[j] + w * b->contact_m[j]).margin(1e-12));
+    moved = std::max(moved, std::abs(b->contact_m[j] - a->contact_m[j]));
+  }
+  CHECK(moved > 0);  // the two snapshots differ, so the blend is not trivially either
 }
 
 TEST_CASE("render: the draw list puts the head where the state projects it, and flags the slack dropper") {

@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <list>
 #include <sstream>
 #include <unordered_map>
@@ -48,7 +46,6 @@ class ColumnCache {
     col.x.assign(static_cast<std::size_t>(K_.size()), 0.0);
     col.x[dof] = 1.0;
     K_.solve(col.x.data());
-    ++solves_;
     // the range beyond which entries are below 1e-15 of the largest (set to zero there)
     double big = 0;
     for (double v : col.x) big = std::max(big, std::abs(v));
@@ -61,14 +58,12 @@ class ColumnCache {
     map_[dof] = order_.begin();
     return order_.front().second;
   }
-  long solves() const { return solves_; }
 
  private:
   const Matrix& K_;
   std::size_t capacity_;
   std::list<std::pair<int, Column>> order_;
   std::unordered_map<int, std::list<std::pair<int, Column>>::iterator> map_;
-  long solves_ = 0;
 };
 
 // unknowns are station * B + local dof
@@ -397,7 +392,6 @@ Recording run_fe(const Model& m, const ProgressFn& progress, const std::vector<l
           throw diverged("fe", dt * (k + 1), "a displacement over 10 m or not a number", "reduce run.time_step_s");
       },
       record, snapshot);
-  if (std::getenv("WIREWAVE_DEBUG")) std::fprintf(stderr, "column solves %ld, n %d\n", cache.solves(), n);
   return rec;
 }
 

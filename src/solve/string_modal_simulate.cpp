@@ -140,7 +140,7 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
   };
   // the wire field on the static model's stations: both strings' modes, summed on a fine uniform
   // grid by one FFT per string (a sine series is the imaginary part of a DFT), then read at the
-  // stations by linear interpolation (8 grid points or more per shortest mode's wavelength)
+  // stations by linear interpolation (16 grid points or more per shortest mode's wavelength)
   rec.field_x_m = m.statics->mesh().x_m;
   std::size_t fft_n = 2;
   while (fft_n < 16 * static_cast<std::size_t>(N)) fft_n *= 2;

@@ -60,6 +60,7 @@ add_library(wirewave_lib
   src/model/assembly.cpp
   src/model/statics.cpp
   src/model/fe_catenary.cpp
+  src/model/sine_points.cpp
   src/model/string_modal.cpp
   src/model/model.cpp
   src/model/wave.cpp
@@ -120,6 +121,7 @@ add_executable(wirewave_tests
   tests/unit/test_filter.cpp
   tests/unit/test_metrics.cpp
   tests/unit/test_figure.cpp
+  tests/unit/test_sine_points.cpp
   tests/physics/test_pantograph.cpp
   tests/physics/test_integrators.cpp
   tests/physics/test_statics.cpp

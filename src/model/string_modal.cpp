@@ -9,21 +9,26 @@
 
 namespace wirewave {
 
-void string_mode_shapes(double x, double L, int n, double width, double* out) {
+void string_mode_sines(double x, double L, int n, double* out) {
   // sin(k t) by the recurrence sin((k+1) t) = 2 cos t sin(k t) - sin((k-1) t)
   const double t = M_PI * x / L, c2 = 2 * std::cos(t);
   double s_prev = 0.0, s = std::sin(t);
   for (int k = 1; k <= n; ++k) {
-    double spread = 1.0;
-    if (width > 0) {
-      const double a = k * M_PI * width / (2 * L);
-      spread = std::sin(a) / a;
-    }
-    out[k - 1] = s * spread;
+    out[k - 1] = s;
     const double s_next = c2 * s - s_prev;
     s_prev = s;
     s = s_next;
   }
+}
+
+std::vector<double> string_mode_spread(double L, int n, double width) {
+  std::vector<double> spread(static_cast<std::size_t>(std::max(0, n)), 1.0);
+  if (width > 0)
+    for (int k = 1; k <= n; ++k) {
+      const double a = k * M_PI * width / (2 * L);
+      spread[static_cast<std::size_t>(k - 1)] = std::sin(a) / a;
+    }
+  return spread;
 }
 
 double ModalString::residual_m_N(double x) const {
@@ -63,12 +68,6 @@ ModalString modal_string(const SceneDesc& s, const WireDesc& w, int modes) {
   }
   return m;
 }
-
-std::vector<double> shapes(const ModalString& m, double x, double width) {
-  std::vector<double> phi(static_cast<std::size_t>(m.modes));
-  string_mode_shapes(x, m.length_m, m.modes, width, phi.data());
-  return phi;
-}
 }  // namespace
 
 StringModal build_string_modal(const SceneDesc& s) {
@@ -99,22 +98,16 @@ StringModal build_string_modal(const SceneDesc& s) {
       m.droppers.push_back(sd);
     }
   }
-  const std::size_t nd = m.droppers.size();
-  const int N = m.contact.modes;
-  m.dropper_shape.assign(nd * static_cast<std::size_t>(N), 0.0);
-  for (std::size_t d = 0; d < nd; ++d)
-    string_mode_shapes(m.droppers[d].x_m, m.contact.length_m, N, m.clamp_width_m, &m.dropper_shape[d * N]);
+  m.dropper_spread = string_mode_spread(m.contact.length_m, m.contact.modes, m.clamp_width_m);
 
   // interior supports: steady-arm springs on the contact wire, support springs on the messenger
   for (int j = 1; j < c.span_count; ++j) {
     const double xs = j * c.span_length_m;
     if (c.supports.steady_arm_stiffness_N_m > 0)
-      m.steady_arms.push_back({xs, 1.0 / (1.0 / c.supports.steady_arm_stiffness_N_m + m.contact.residual_m_N(xs)),
-                               shapes(m.contact, xs, 0.0)});
+      m.steady_arms.push_back({xs, 1.0 / (1.0 / c.supports.steady_arm_stiffness_N_m + m.contact.residual_m_N(xs))});
     if (wired)
       m.messenger_supports.push_back(
-          {xs, 1.0 / (1.0 / c.supports.messenger_support_stiffness_N_m + m.messenger.residual_m_N(xs)),
-           shapes(m.messenger, xs, 0.0)});
+          {xs, 1.0 / (1.0 / c.supports.messenger_support_stiffness_N_m + m.messenger.residual_m_N(xs))});
   }
 
   // the residual compliance under a pantograph, along the line

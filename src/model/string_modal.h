@@ -40,13 +40,12 @@ struct StringModal {
   ModalString messenger;       ///< the messenger (modes = 0 for a single wire)
   double clamp_width_m = 0.0;  ///< l_T: each dropper force spread over this length
   std::vector<StringDropper> droppers;
-  /// Mode shapes at the droppers with the l_T spread, row-major [dropper][k]: the same for both
-  /// strings, which share the anchors and the number of modes.
-  std::vector<double> dropper_shape;
+  /// The l_T spreading factor of a dropper force per mode: the same for both strings, which share
+  /// the anchors and the number of modes.
+  std::vector<double> dropper_spread;
   /// Point springs to ground: steady arms on the contact wire, supports on the messenger.
   struct Spring {
     double x_m = 0.0, stiffness_N_m = 0.0;
-    std::vector<double> shape;
   };
   std::vector<Spring> steady_arms, messenger_supports;
   /// Residual compliance under a pantograph, tabulated along the line every `residual_step_m`.
@@ -60,8 +59,11 @@ struct StringModal {
 /// Build the string model of a scene (simple or stitched catenary, or a single wire).
 StringModal build_string_modal(const SceneDesc& scene);
 
-/// Mode shapes sin(k pi x / L), k = 1..n, times the spreading factor of a load of width `width`:
-/// sin(k pi w / 2L) / (k pi w / 2L) (the paper's eq. (6) factor with its 1/l_F of eq. (7)).
-void string_mode_shapes(double x_m, double length_m, int n, double width_m, double* out);
+/// Mode shapes sin(k pi x / L), k = 1..n, at x (out[k-1]).
+void string_mode_sines(double x_m, double length_m, int n, double* out);
+
+/// The spreading factor of a load of width `width` per mode, k = 1..n: sin(k pi w / 2L) /
+/// (k pi w / 2L) (the paper's eq. (6) factor with its 1/l_F of eq. (7)); 1 for a point load.
+std::vector<double> string_mode_spread(double length_m, int n, double width_m);
 
 }  // namespace wirewave

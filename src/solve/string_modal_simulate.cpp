@@ -11,6 +11,7 @@
 #include <memory>
 #include <sstream>
 
+#include "../model/sine_points.h"
 #include "../model/string_modal.h"
 #include "models.h"
 #include "wirewave/error.h"
@@ -19,7 +20,6 @@ namespace wirewave {
 
 namespace {
 using Vec = Eigen::VectorXd;
-using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 double dot(const std::vector<double>& a, const std::vector<double>& b) {
   return Eigen::Map<const Vec>(a.data(), static_cast<Eigen::Index>(a.size()))
@@ -61,21 +61,50 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
   const SceneDesc& s = m.scene;
   const StringModal& sm = *m.string;
   const int N = sm.contact.modes, Nm = sm.messenger.modes;
-  const double dt = m.time_step_s, v = s.run.speed_m_s();
+  const double dt = m.time_step_s, v = s.run.speed_m_s(), L = sm.contact.length_m;
   const std::size_t n_pan = m.pantographs.size(), nd = sm.droppers.size();
   auto position = [&](std::size_t i, long k) { return s.run.start_m - m.pantographs[i].offset_m + v * dt * k; };
   ModalState cw(sm.contact, dt), mw(sm.messenger, dt);
-  // both strings share the dropper mode shapes: one pass over them gives both wires' heights
-  const Eigen::Map<const RowMat> drop(sm.dropper_shape.data(), static_cast<Eigen::Index>(nd), N);
-  Vec g(N);
-  std::vector<double> dn(nd);
+
+  // the point couplings (droppers, supports) in modes, grouped span by span (sine_points.h)
+  auto points = [&](const auto& list) {
+    std::vector<double> x;
+    for (const auto& p : list) x.push_back(p.x_m);
+    return SinePoints(x, L, N, s.catenary.span_count);
+  };
+  const SinePoints drop_points = points(sm.droppers), arm_points = points(sm.steady_arms),
+                   support_points = points(sm.messenger_supports);
+  const Eigen::Map<const Vec> drop_spread(sm.dropper_spread.data(), N);
+  Vec gap(N), g(N);
+  std::vector<double> dn(nd), spring_u(std::max(sm.steady_arms.size(), sm.messenger_supports.size()));
   std::vector<bool> slack(nd, false);
+  // springs to ground at `at` on one string: force -k u, projected back onto its modes
+  auto ground_springs = [&](const SinePoints& at, const std::vector<StringModal::Spring>& springs, ModalState& w) {
+    if (springs.empty()) return;
+    at.evaluate(w.q.data(), spring_u.data());
+    for (std::size_t j = 0; j < springs.size(); ++j) spring_u[j] *= -springs[j].stiffness_N_m;
+    at.add_transpose(spring_u.data(), w.f.data());
+  };
+
+  // the mode shapes under each head at step k: sin(k pi x / L) for the uplift at the contact
+  // point, times the head's l_F spread for the wire under the head width (eq. (5)); computed once
+  // per step for the record and the step both
+  std::vector<std::vector<double>> point_shape(n_pan, std::vector<double>(static_cast<std::size_t>(N)));
+  std::vector<std::vector<double>> head_shape = point_shape, head_spread;
+  for (std::size_t i = 0; i < n_pan; ++i) head_spread.push_back(string_mode_spread(L, N, s.pantographs[i].head_width_m));
+  long shaped_step = -1;
+  auto shape_heads = [&](long k) {
+    if (k == shaped_step) return;
+    for (std::size_t i = 0; i < n_pan; ++i) {
+      string_mode_sines(position(i, k), L, N, point_shape[i].data());
+      for (int j = 0; j < N; ++j) head_shape[i][j] = point_shape[i][j] * head_spread[i][j];
+    }
+    shaped_step = k;
+  };
 
   // pantographs on the central difference of eq. (13), at rest on the static wire at t = 0
   std::vector<std::unique_ptr<ChainIntegrator>> chains(n_pan);
   std::vector<ChainState> states(n_pan);
-  std::vector<std::vector<double>> head_shape(n_pan, std::vector<double>(static_cast<std::size_t>(N)));
-  std::vector<double> point_shape(static_cast<std::size_t>(N));
   // the contact: the wire's modal height under the head, the left-out modes' compliance in
   // series with the contact spring
   auto contact_point = [&](std::size_t i, double w_modal, double x) {
@@ -107,15 +136,18 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
     const double x = m.statics->mesh().x_m[station];
     rec.support_x_m.push_back(x);
     window_shape.emplace_back(static_cast<std::size_t>(N));
-    string_mode_shapes(x, sm.contact.length_m, N, 0.0, window_shape.back().data());
+    string_mode_sines(x, L, N, window_shape.back().data());
   }
   rec.support_uplift_m.assign(window_shape.size(), {});
+  rec.min_dropper_force_N = nd ? 1e300 : 0.0;
+  // the contact forces at t_k, from the heads against the wire, then the record
   auto record = [&](long k) {
+    shape_heads(k);
     rec.time_s.push_back(dt * k);
     for (std::size_t i = 0; i < n_pan; ++i) {
       const double x = position(i, k);
-      string_mode_shapes(x, sm.contact.length_m, N, 0.0, point_shape.data());
-      const double w = dot(cw.q, point_shape) + sm.contact_residual_at(x) * forces[i];
+      if (k > 0 && chains[i]) forces[i] = contact_point(i, dot(cw.q, head_shape[i]), x).force_N(states[i].y[0]);
+      const double w = dot(cw.q, point_shape[i]) + sm.contact_residual_at(x) * forces[i];
       auto& tr = rec.pantographs[i];
       tr.position_m.push_back(x);
       tr.contact_force_N.push_back(forces[i]);
@@ -124,19 +156,6 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
     }
     for (std::size_t j = 0; j < window_shape.size(); ++j) rec.support_uplift_m[j].push_back(dot(cw.q, window_shape[j]));
     rec.slack_droppers.push_back(static_cast<int>(std::count(slack.begin(), slack.end(), true)));
-  };
-  rec.min_dropper_force_N = nd ? 1e300 : 0.0;
-
-  // the contact forces at t_k, from the heads against the wire, then the record
-  auto record_now = [&](long k) {
-    if (k > 0)
-      for (std::size_t i = 0; i < n_pan; ++i)
-        if (chains[i]) {
-          const double x = position(i, k);
-          string_mode_shapes(x, sm.contact.length_m, N, s.pantographs[i].head_width_m, head_shape[i].data());
-          forces[i] = contact_point(i, dot(cw.q, head_shape[i]), x).force_N(states[i].y[0]);
-        }
-    record(k);
   };
   // the wire field on the static model's stations: both strings' modes, summed on a fine uniform
   // grid by one FFT per string (a sine series is the imaginary part of a DFT), then read at the
@@ -172,9 +191,8 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
       m, progress, rec, field_steps,
       [&](long k) {
         // pantographs in turn: each takes the wire at t_k with the others' forces frozen for the step
+        shape_heads(k);
         for (std::size_t i = 0; i < n_pan; ++i) {
-          string_mode_shapes(position(i, k), sm.contact.length_m, N, s.pantographs[i].head_width_m,
-                             head_shape[i].data());
           if (chains[i]) {
             const double w = dot(cw.q, head_shape[i]);  // eq. (5): the wire under the head width l_F
             const ContactPoint now = contact_point(i, w, position(i, k));
@@ -186,22 +204,25 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
         // droppers: tension change k (w_messenger - w_contact); a slack dropper carries nothing
         if (nd) {
           const Eigen::Map<const Vec> qc(cw.q.data(), N), qm(mw.q.data(), Nm);
+          gap = drop_spread.cwiseProduct(qm - qc);  // both strings share the dropper shapes
+          drop_points.evaluate(gap.data(), dn.data());
           for (std::size_t d = 0; d < nd; ++d) {
             const StringDropper& dr = sm.droppers[d];
-            const auto row = drop.row(static_cast<Eigen::Index>(d));  // read once, used for both wires
-            dn[d] = dr.stiffness_N_m * (row.dot(qm) - row.dot(qc));
+            dn[d] *= dr.stiffness_N_m;
             slack[d] = dr.static_tension_N + dn[d] < 0.0;
             if (slack[d]) dn[d] = -dr.static_tension_N;
             rec.min_dropper_force_N = std::min(rec.min_dropper_force_N, dr.static_tension_N + dn[d]);
           }
           // the same projection serves both: +dn on the contact wire, -dn on the messenger
-          g.noalias() = drop.transpose() * Eigen::Map<const Vec>(dn.data(), static_cast<Eigen::Index>(nd));
+          g.setZero();
+          drop_points.add_transpose(dn.data(), g.data());
+          g = g.cwiseProduct(drop_spread);
           Eigen::Map<Vec>(cw.f.data(), N) += g;
           Eigen::Map<Vec>(mw.f.data(), Nm) -= g;
         }
         // support springs
-        for (const auto& sp : sm.steady_arms) cw.add(sp.shape, -sp.stiffness_N_m * dot(cw.q, sp.shape));
-        for (const auto& sp : sm.messenger_supports) mw.add(sp.shape, -sp.stiffness_N_m * dot(mw.q, sp.shape));
+        ground_springs(arm_points, sm.steady_arms, cw);
+        ground_springs(support_points, sm.messenger_supports, mw);
         // both strings, eq. (13) on each mode
         cw.step();
         mw.step();
@@ -212,7 +233,7 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
         if (bad)
           throw diverged("string_modal", dt * (k + 1), "not a number, or a head beyond 10 m", "reduce run.time_step_s");
       },
-      record_now, snapshot);
+      record, snapshot);
   return rec;
 }
 

@@ -1,41 +1,47 @@
 #pragma once
-// A sine series sum_k c_k sin(k pi x / L), k = 1..n, at a fixed set of points (droppers,
-// supports), and its transpose (point forces projected onto the modes). Done point by point this
-// is n multiply-adds per point and dominates the string model's step; here the points are grouped
-// by their place in the span, because a catenary repeats span by span:
+// A sine series sum_k w_k c_k sin(k pi x / L), k = 1..n, at a fixed set of points (droppers,
+// supports), and its transpose (point forces projected onto the modes, c_k += w_k sum_i v_i
+// sin(k pi x_i / L)); w_k is an optional weight per term (a dropper clamp's spreading factor).
+// Done point by point this is n multiply-adds per point and dominated the string model's step;
+// here the points are grouped by their place in the span, because a catenary repeats span by span:
 //   x = j a + s p, a = L / S the span, s = +-1, so sin(k pi x / L) = Im(W^(k j) E_p(k)^s),
 //   W = exp(i pi / S), E_p(k) = exp(i k pi p / L),
 // and W^(k j) depends on k only through k mod 2S. One pass over the n terms per group then serves
 // every span. The same sums regrouped: exact to rounding whatever the points (a point alone in
-// its group costs four times the direct sum, so it is never much worse).
+// its group costs about four times the direct sum, so it is never much worse).
 #include <vector>
 
 namespace wirewave {
 
 class SinePoints {
  public:
-  /// Points x_i in [0, L]; `terms` = n; `periods` = S, the number of equal spans in L.
-  SinePoints(const std::vector<double>& x_m, double length_m, int terms, int periods);
+  /// Points x_i in [0, L]; `terms` = n; `periods` = S, the number of equal spans in L; `weights`
+  /// w_k (n of them, or empty for 1).
+  SinePoints(const std::vector<double>& x_m, double length_m, int terms, int periods,
+             const std::vector<double>& weights = {});
 
-  /// values_i = sum_k c_k sin(k pi x_i / L); c has `terms` entries (c[0] is mode 1).
-  void evaluate(const double* c, double* values) const;
-  /// c_k += sum_i values_i sin(k pi x_i / L): the transpose of evaluate.
-  void add_transpose(const double* values, double* c) const;
+  /// values_i = sum_k w_k (c_k - minus_k) sin(k pi x_i / L); c (and minus, if given) hold n
+  /// terms, c[0] is mode 1.
+  void evaluate(const double* c, double* values, const double* minus = nullptr) const;
+  /// c_k += w_k sum_i values_i sin(k pi x_i / L), and minus_k -= the same if given: the transpose.
+  void add_transpose(const double* values, double* c, double* minus = nullptr) const;
 
   std::size_t size() const { return point_group_.size(); }
   std::size_t groups() const { return groups_.size(); }
 
  private:
+  // every table runs over t = k - 1 = 0 .. n-1, so that a string's modes are read in place
   struct Group {
-    std::vector<double> re, im;  ///< E_p(k) = exp(i k pi p / L) for k = 0 .. padded-1
+    std::vector<double> re, im;  ///< w_k E_p(k)
   };
-  int terms_ = 0, period_ = 0;   ///< n; 2S, the period of W^(k j) in k
-  int padded_ = 0;               ///< n + 1 rounded up to a multiple of 2S (k = 0 included, c_0 = 0)
+  int terms_ = 0, period_ = 0;   ///< n; P = 2S, the period of W^(k j) in k
+  int spans_ = 0;                ///< S + 1: the values j = 0..S
   std::vector<Group> groups_;
   std::vector<int> point_group_, point_span_, point_sign_;  ///< per point: its group, j and s
-  std::vector<double> w_re_, w_im_;                          ///< W^(r j), [j][r], j = 0..S, r < 2S
+  std::vector<double> w_re_, w_im_;      ///< W^(k j) for t = k - 1 = 0..P-1 as [j][t mod P]
+  std::vector<double> w_re_t_, w_im_t_;  ///< the same as [t mod P][j]
   // work space, reused by every call (the model steps one string at a time)
-  mutable std::vector<double> work_c_, sum_re_, sum_im_;
+  mutable std::vector<double> sum_re_, sum_im_, span_a_, span_b_;
 };
 
 }  // namespace wirewave

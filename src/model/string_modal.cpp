@@ -10,15 +10,18 @@
 namespace wirewave {
 
 void string_mode_sines(double x, double L, int n, double* out) {
-  // sin(k t) by the recurrence sin((k+1) t) = 2 cos t sin(k t) - sin((k-1) t)
-  const double t = M_PI * x / L, c2 = 2 * std::cos(t);
+  // sin(k t) by sin((k+1) t) = 2 cos t sin(k t) - sin((k-1) t) for the first 2B, then by the same
+  // recurrence B apart, sin((k+B) t) = 2 cos(B t) sin(k t) - sin((k-B) t): B lanes at a time
+  constexpr int B = 8;
+  const double t = M_PI * x / L, c2 = 2 * std::cos(t), c2b = 2 * std::cos(B * t);
   double s_prev = 0.0, s = std::sin(t);
-  for (int k = 1; k <= n; ++k) {
-    out[k - 1] = s;
+  for (int k = 0; k < std::min(n, 2 * B); ++k) {
+    out[k] = s;
     const double s_next = c2 * s - s_prev;
     s_prev = s;
     s = s_next;
   }
+  for (int k = 2 * B; k < n; ++k) out[k] = c2b * out[k - B] - out[k - 2 * B];
 }
 
 std::vector<double> string_mode_spread(double L, int n, double width) {

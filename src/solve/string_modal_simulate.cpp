@@ -13,6 +13,7 @@
 
 #include "../model/sine_points.h"
 #include "../model/string_modal.h"
+#include "../model/wide_loops.h"
 #include "models.h"
 #include "wirewave/error.h"
 
@@ -21,9 +22,28 @@ namespace wirewave {
 namespace {
 using Vec = Eigen::VectorXd;
 
-double dot(const std::vector<double>& a, const std::vector<double>& b) {
-  return Eigen::Map<const Vec>(a.data(), static_cast<Eigen::Index>(a.size()))
-      .dot(Eigen::Map<const Vec>(b.data(), static_cast<Eigen::Index>(b.size())));
+// sum a_i b_i in eight interleaved partial sums (so that it vectorises, always in the same order)
+WIREWAVE_WIDE_LOOP
+double dot_n(const double* __restrict a, const double* __restrict b, std::size_t n) {
+  double part[8] = {};
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8)
+    for (std::size_t j = 0; j < 8; ++j) part[j] += a[i + j] * b[i + j];
+  double s = ((part[0] + part[4]) + (part[1] + part[5])) + ((part[2] + part[6]) + (part[3] + part[7]));
+  for (; i < n; ++i) s += a[i] * b[i];
+  return s;
+}
+double dot(const std::vector<double>& a, const std::vector<double>& b) { return dot_n(a.data(), b.data(), a.size()); }
+
+// eq. (13) for every mode of a string: q_next from q, q_prev and the modal force f, which it clears
+WIREWAVE_WIDE_LOOP
+void modal_step(std::size_t n, const double* __restrict c_inv, const double* __restrict c_now,
+                const double* __restrict c_prev, double inv_mass, const double* __restrict q,
+                const double* __restrict q_prev, double* __restrict f, double* __restrict q_next) {
+  for (std::size_t k = 0; k < n; ++k) {
+    q_next[k] = c_inv[k] * (f[k] * inv_mass + c_now[k] * q[k] - c_prev[k] * q_prev[k]);
+    f[k] = 0.0;
+  }
 }
 
 // one string's modal coordinates stepped by the paper's eq. (13), mode by mode:
@@ -44,11 +64,10 @@ struct ModalState {
     }
   }
   void step() {
-    for (std::size_t k = 0; k < q.size(); ++k)
-      q_next[k] = c_inv[k] * (f[k] * inv_mass + c_now[k] * q[k] - c_prev[k] * q_prev[k]);
+    modal_step(q.size(), c_inv.data(), c_now.data(), c_prev.data(), inv_mass, q.data(), q_prev.data(), f.data(),
+               q_next.data());
     q_prev.swap(q);
     q.swap(q_next);
-    std::fill(f.begin(), f.end(), 0.0);
   }
   void add(const std::vector<double>& shape, double force) {
     Eigen::Map<Vec>(f.data(), static_cast<Eigen::Index>(f.size())) +=
@@ -66,16 +85,15 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
   auto position = [&](std::size_t i, long k) { return s.run.start_m - m.pantographs[i].offset_m + v * dt * k; };
   ModalState cw(sm.contact, dt), mw(sm.messenger, dt);
 
-  // the point couplings (droppers, supports) in modes, grouped span by span (sine_points.h)
-  auto points = [&](const auto& list) {
+  // the point couplings in modes, grouped span by span (sine_points.h): droppers with their l_T
+  // spread, shared by both strings, which have the same anchors and number of modes; supports
+  auto points = [&](const auto& list, const std::vector<double>& weights) {
     std::vector<double> x;
     for (const auto& p : list) x.push_back(p.x_m);
-    return SinePoints(x, L, N, s.catenary.span_count);
+    return SinePoints(x, L, N, s.catenary.span_count, weights);
   };
-  const SinePoints drop_points = points(sm.droppers), arm_points = points(sm.steady_arms),
-                   support_points = points(sm.messenger_supports);
-  const Eigen::Map<const Vec> drop_spread(sm.dropper_spread.data(), N);
-  Vec gap(N), g(N);
+  const SinePoints drop_points = points(sm.droppers, sm.dropper_spread), arm_points = points(sm.steady_arms, {}),
+                   support_points = points(sm.messenger_supports, {});
   std::vector<double> dn(nd), spring_u(std::max(sm.steady_arms.size(), sm.messenger_supports.size()));
   std::vector<bool> slack(nd, false);
   // springs to ground at `at` on one string: force -k u, projected back onto its modes
@@ -86,20 +104,24 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
     at.add_transpose(spring_u.data(), w.f.data());
   };
 
-  // the mode shapes under each head at step k: sin(k pi x / L) for the uplift at the contact
-  // point, times the head's l_F spread for the wire under the head width (eq. (5)); computed once
-  // per step for the record and the step both
+  // each head at step k: the mode shapes sin(k pi x / L) at the contact point and times the head's
+  // l_F spread under the head width (eq. (5)), and the wire's modal height at both; the record of
+  // step k and the step from k share them (the modes change only in the step)
   std::vector<std::vector<double>> point_shape(n_pan, std::vector<double>(static_cast<std::size_t>(N)));
   std::vector<std::vector<double>> head_shape = point_shape, head_spread;
   for (std::size_t i = 0; i < n_pan; ++i) head_spread.push_back(string_mode_spread(L, N, s.pantographs[i].head_width_m));
-  long shaped_step = -1;
-  auto shape_heads = [&](long k) {
-    if (k == shaped_step) return;
+  std::vector<double> wire_under_head(n_pan), wire_at_point(n_pan);
+  long heads_step = -1;
+  auto heads_at = [&](long k) {
+    if (k == heads_step) return;
     for (std::size_t i = 0; i < n_pan; ++i) {
       string_mode_sines(position(i, k), L, N, point_shape[i].data());
-      for (int j = 0; j < N; ++j) head_shape[i][j] = point_shape[i][j] * head_spread[i][j];
+      Eigen::Map<Vec>(head_shape[i].data(), N) =
+          Eigen::Map<const Vec>(point_shape[i].data(), N).cwiseProduct(Eigen::Map<const Vec>(head_spread[i].data(), N));
+      wire_under_head[i] = dot(cw.q, head_shape[i]);
+      wire_at_point[i] = dot(cw.q, point_shape[i]);
     }
-    shaped_step = k;
+    heads_step = k;
   };
 
   // pantographs on the central difference of eq. (13), at rest on the static wire at t = 0
@@ -142,12 +164,12 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
   rec.min_dropper_force_N = nd ? 1e300 : 0.0;
   // the contact forces at t_k, from the heads against the wire, then the record
   auto record = [&](long k) {
-    shape_heads(k);
+    heads_at(k);
     rec.time_s.push_back(dt * k);
     for (std::size_t i = 0; i < n_pan; ++i) {
       const double x = position(i, k);
-      if (k > 0 && chains[i]) forces[i] = contact_point(i, dot(cw.q, head_shape[i]), x).force_N(states[i].y[0]);
-      const double w = dot(cw.q, point_shape[i]) + sm.contact_residual_at(x) * forces[i];
+      if (k > 0 && chains[i]) forces[i] = contact_point(i, wire_under_head[i], x).force_N(states[i].y[0]);
+      const double w = wire_at_point[i] + sm.contact_residual_at(x) * forces[i];
       auto& tr = rec.pantographs[i];
       tr.position_m.push_back(x);
       tr.contact_force_N.push_back(forces[i]);
@@ -191,10 +213,10 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
       m, progress, rec, field_steps,
       [&](long k) {
         // pantographs in turn: each takes the wire at t_k with the others' forces frozen for the step
-        shape_heads(k);
+        heads_at(k);
         for (std::size_t i = 0; i < n_pan; ++i) {
           if (chains[i]) {
-            const double w = dot(cw.q, head_shape[i]);  // eq. (5): the wire under the head width l_F
+            const double w = wire_under_head[i];  // eq. (5): the wire under the head width l_F
             const ContactPoint now = contact_point(i, w, position(i, k));
             forces[i] = now.force_N(states[i].y[0]);
             chains[i]->step(states[i], now, contact_point(i, w, position(i, k + 1)));
@@ -203,9 +225,7 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
         }
         // droppers: tension change k (w_messenger - w_contact); a slack dropper carries nothing
         if (nd) {
-          const Eigen::Map<const Vec> qc(cw.q.data(), N), qm(mw.q.data(), Nm);
-          gap = drop_spread.cwiseProduct(qm - qc);  // both strings share the dropper shapes
-          drop_points.evaluate(gap.data(), dn.data());
+          drop_points.evaluate(mw.q.data(), dn.data(), cw.q.data());
           for (std::size_t d = 0; d < nd; ++d) {
             const StringDropper& dr = sm.droppers[d];
             dn[d] *= dr.stiffness_N_m;
@@ -214,11 +234,7 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
             rec.min_dropper_force_N = std::min(rec.min_dropper_force_N, dr.static_tension_N + dn[d]);
           }
           // the same projection serves both: +dn on the contact wire, -dn on the messenger
-          g.setZero();
-          drop_points.add_transpose(dn.data(), g.data());
-          g = g.cwiseProduct(drop_spread);
-          Eigen::Map<Vec>(cw.f.data(), N) += g;
-          Eigen::Map<Vec>(mw.f.data(), Nm) -= g;
+          drop_points.add_transpose(dn.data(), cw.f.data(), mw.f.data());
         }
         // support springs
         ground_springs(arm_points, sm.steady_arms, cw);

@@ -6,9 +6,10 @@
 // here the points are grouped by their place in the span, because a catenary repeats span by span:
 //   x = j a + s p, a = L / S the span, s = +-1, so sin(k pi x / L) = Im(W^(k j) E_p(k)^s),
 //   W = exp(i pi / S), E_p(k) = exp(i k pi p / L),
-// and W^(k j) depends on k only through k mod 2S. One pass over the n terms per group then serves
-// every span. The same sums regrouped: exact to rounding whatever the points (a point alone in
-// its group costs about four times the direct sum, so it is never much worse).
+// and W^(k j) depends on k only through k mod 2S. Writing k = m 2S + r + 1, E_p(k) = u_p(r) v_p(m)
+// splits too, so one pass over the n terms per group (with a scalar per block of 2S terms) serves
+// every span. The same sums regrouped: exact to rounding whatever the points (a point alone in its
+// group costs about four times the direct sum, so it is never much worse).
 #include <vector>
 
 namespace wirewave {
@@ -30,18 +31,20 @@ class SinePoints {
   std::size_t groups() const { return groups_.size(); }
 
  private:
-  // every table runs over t = k - 1 = 0 .. n-1, so that a string's modes are read in place
+  // terms run over t = k - 1 = m P + r, P = 2S: block m, residue r
   struct Group {
-    std::vector<double> re, im;  ///< w_k E_p(k)
+    std::vector<double> u_re, u_im;  ///< u(r) = exp(i (r + 1) pi p / L), r < P
+    std::vector<double> v_re, v_im;  ///< v(m) = exp(i m P pi p / L), one per block
   };
-  int terms_ = 0, period_ = 0;   ///< n; P = 2S, the period of W^(k j) in k
-  int spans_ = 0;                ///< S + 1: the values j = 0..S
+  int terms_ = 0, period_ = 0;  ///< n; P = 2S, the period of W^(k j) in k
+  int spans_ = 0;               ///< S + 1 (the values j = 0..S) rounded up to a multiple of 4
+  std::vector<double> weights_;
   std::vector<Group> groups_;
   std::vector<int> point_group_, point_span_, point_sign_;  ///< per point: its group, j and s
-  std::vector<double> w_re_, w_im_;      ///< W^(k j) for t = k - 1 = 0..P-1 as [j][t mod P]
-  std::vector<double> w_re_t_, w_im_t_;  ///< the same as [t mod P][j]
+  std::vector<double> w_re_, w_im_;      ///< W^(k j) for k = r + 1, r < P, as [j][r], r padded to 4
+  std::vector<double> w_re_t_, w_im_t_;  ///< the same as [r][j], j padded to 4
   // work space, reused by every call (the model steps one string at a time)
-  mutable std::vector<double> sum_re_, sum_im_, span_a_, span_b_;
+  mutable std::vector<double> terms_work_, fold_re_, fold_im_, b_re_, b_im_, span_a_, span_b_;
 };
 
 }  // namespace wirewave

@@ -6,25 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "wide_loops.h"
 
 namespace wirewave {
 
 namespace {
-// four doubles at any alignment (GCC/Clang vector extension). The helpers are always inlined, so
-// no vector crosses a call; GCC's note that such a call's ABI would differ without AVX is moot
-// (it is raised where they are used, so it is off for this file).
-#pragma GCC diagnostic ignored "-Wpsabi"
-typedef double v4 __attribute__((vector_size(32), aligned(8)));
-inline __attribute__((always_inline)) v4 load4(const double* p) {
-  v4 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-inline __attribute__((always_inline)) void store4(double* p, v4 v) { std::memcpy(p, &v, sizeof v); }
-inline __attribute__((always_inline)) v4 splat4(double x) { return v4{x, x, x, x}; }
+using namespace wide;
 
 // out_t = w_t (c_t - minus_t), minus and w optional
 WIREWAVE_WIDE_LOOP

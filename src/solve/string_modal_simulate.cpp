@@ -22,56 +22,65 @@ namespace wirewave {
 namespace {
 using Vec = Eigen::VectorXd;
 
-// sum a_i b_i in eight interleaved partial sums (so that it vectorises, always in the same order)
+// sum_k q_k p_k and sum_k q_k s_k p_k, four partial sums of four each (so that they vectorise,
+// always in the same order): the wire at a point and under a head of spread s
 WIREWAVE_WIDE_LOOP
-double dot_n(const double* __restrict a, const double* __restrict b, std::size_t n) {
-  double part[8] = {};
-  std::size_t i = 0;
-  for (; i + 8 <= n; i += 8)
-    for (std::size_t j = 0; j < 8; ++j) part[j] += a[i + j] * b[i + j];
-  double s = ((part[0] + part[4]) + (part[1] + part[5])) + ((part[2] + part[6]) + (part[3] + part[7]));
-  for (; i < n; ++i) s += a[i] * b[i];
-  return s;
+void point_and_head(const double* __restrict q, const double* __restrict p, const double* __restrict s,
+                    std::size_t n, double& at_point, double& under_head) {
+  using namespace wide;
+  v4 a0 = {}, a1 = {}, b0 = {}, b1 = {};
+  std::size_t k = 0;
+  for (; k + 8 <= n; k += 8) {
+    const v4 qp0 = load4(q + k) * load4(p + k), qp1 = load4(q + k + 4) * load4(p + k + 4);
+    a0 += qp0;
+    a1 += qp1;
+    b0 += qp0 * load4(s + k);
+    b1 += qp1 * load4(s + k + 4);
+  }
+  at_point = sum4(a0 + a1);
+  under_head = sum4(b0 + b1);
+  for (; k < n; ++k) {
+    at_point += q[k] * p[k];
+    under_head += q[k] * p[k] * s[k];
+  }
 }
-double dot(const std::vector<double>& a, const std::vector<double>& b) { return dot_n(a.data(), b.data(), a.size()); }
 
-// eq. (13) for every mode of a string: q_next from q, q_prev and the modal force f, which it clears
+// f_k += F s_k p_k: a head's force on the modes
 WIREWAVE_WIDE_LOOP
-void modal_step(std::size_t n, const double* __restrict c_inv, const double* __restrict c_now,
-                const double* __restrict c_prev, double inv_mass, const double* __restrict q,
-                const double* __restrict q_prev, double* __restrict f, double* __restrict q_next) {
+void add_head_force(double F, const double* __restrict p, const double* __restrict s, std::size_t n,
+                    double* __restrict f) {
+  for (std::size_t k = 0; k < n; ++k) f[k] += F * (s[k] * p[k]);
+}
+
+// one string's modal coordinates stepped by the paper's eq. (13), mode by mode:
+// (1/dt^2 + z/(2 dt)) q_{k+1} = f/m - (w^2 - 2/dt^2) q_k - (1/dt^2 - z/(2 dt)) q_{k-1},
+// as q_{k+1} = a f + b q_k - d q_{k-1}
+WIREWAVE_WIDE_LOOP
+void modal_step(std::size_t n, const double* __restrict a, const double* __restrict b, const double* __restrict d,
+                const double* __restrict q, double* __restrict q_prev_to_next, double* __restrict f) {
   for (std::size_t k = 0; k < n; ++k) {
-    q_next[k] = c_inv[k] * (f[k] * inv_mass + c_now[k] * q[k] - c_prev[k] * q_prev[k]);
+    q_prev_to_next[k] = a[k] * f[k] + b[k] * q[k] - d[k] * q_prev_to_next[k];
     f[k] = 0.0;
   }
 }
 
-// one string's modal coordinates stepped by the paper's eq. (13), mode by mode:
-// (1/dt^2 + z/(2 dt)) q_{k+1} = f/m - (w^2 - 2/dt^2) q_k - (1/dt^2 - z/(2 dt)) q_{k-1}
 struct ModalState {
-  std::vector<double> q, q_prev, q_next, f, c_inv, c_now, c_prev;
-  double inv_mass = 0;
+  std::vector<double> q, q_prev, f, a, b, d;
   ModalState(const ModalString& s, double dt) {
     const std::size_t n = static_cast<std::size_t>(s.modes);
     q.assign(n, 0.0);  // at rest (eq. (6) starts from rest)
-    q_prev = q_next = f = c_inv = c_now = c_prev = q;
-    inv_mass = s.modes ? 1.0 / s.modal_mass_kg : 0.0;
+    q_prev = f = a = b = d = q;
     for (std::size_t k = 0; k < n; ++k) {
       const double z = s.damping_1_s[k], w2 = s.omega_rad_s[k] * s.omega_rad_s[k];
-      c_inv[k] = 1.0 / (1 / (dt * dt) + z / (2 * dt));
-      c_now[k] = 2 / (dt * dt) - w2;
-      c_prev[k] = 1 / (dt * dt) - z / (2 * dt);
+      const double c_inv = 1.0 / (1 / (dt * dt) + z / (2 * dt));
+      a[k] = c_inv / s.modal_mass_kg;
+      b[k] = c_inv * (2 / (dt * dt) - w2);
+      d[k] = c_inv * (1 / (dt * dt) - z / (2 * dt));
     }
   }
   void step() {
-    modal_step(q.size(), c_inv.data(), c_now.data(), c_prev.data(), inv_mass, q.data(), q_prev.data(), f.data(),
-               q_next.data());
-    q_prev.swap(q);
-    q.swap(q_next);
-  }
-  void add(const std::vector<double>& shape, double force) {
-    Eigen::Map<Vec>(f.data(), static_cast<Eigen::Index>(f.size())) +=
-        force * Eigen::Map<const Vec>(shape.data(), static_cast<Eigen::Index>(shape.size()));
+    modal_step(q.size(), a.data(), b.data(), d.data(), q.data(), q_prev.data(), f.data());
+    q.swap(q_prev);  // q_prev now holds q_{k+1}
   }
 };
 }  // namespace
@@ -104,11 +113,10 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
     at.add_transpose(spring_u.data(), w.f.data());
   };
 
-  // each head at step k: the mode shapes sin(k pi x / L) at the contact point and times the head's
-  // l_F spread under the head width (eq. (5)), and the wire's modal height at both; the record of
-  // step k and the step from k share them (the modes change only in the step)
-  std::vector<std::vector<double>> point_shape(n_pan, std::vector<double>(static_cast<std::size_t>(N)));
-  std::vector<std::vector<double>> head_shape = point_shape, head_spread;
+  // each head at step k: the mode shapes sin(k pi x / L) at the contact point, and the wire's modal
+  // height there and under the head width l_F (the shapes times the head's spread, eq. (5)); the
+  // record of step k and the step from k share them (the modes change only in the step)
+  std::vector<std::vector<double>> point_shape(n_pan, std::vector<double>(static_cast<std::size_t>(N))), head_spread;
   for (std::size_t i = 0; i < n_pan; ++i) head_spread.push_back(string_mode_spread(L, N, s.pantographs[i].head_width_m));
   std::vector<double> wire_under_head(n_pan), wire_at_point(n_pan);
   long heads_step = -1;
@@ -116,10 +124,8 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
     if (k == heads_step) return;
     for (std::size_t i = 0; i < n_pan; ++i) {
       string_mode_sines(position(i, k), L, N, point_shape[i].data());
-      Eigen::Map<Vec>(head_shape[i].data(), N) =
-          Eigen::Map<const Vec>(point_shape[i].data(), N).cwiseProduct(Eigen::Map<const Vec>(head_spread[i].data(), N));
-      wire_under_head[i] = dot(cw.q, head_shape[i]);
-      wire_at_point[i] = dot(cw.q, point_shape[i]);
+      point_and_head(cw.q.data(), point_shape[i].data(), head_spread[i].data(), cw.q.size(), wire_at_point[i],
+                     wire_under_head[i]);
     }
     heads_step = k;
   };
@@ -153,14 +159,12 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
   // recording: the uplift at the contact point is the modes plus the left-out modes' static answer
   Recording rec;
   rec.pantographs.resize(n_pan);
-  std::vector<std::vector<double>> window_shape;
-  for (int station : m.window_supports) {
-    const double x = m.statics->mesh().x_m[station];
-    rec.support_x_m.push_back(x);
-    window_shape.emplace_back(static_cast<std::size_t>(N));
-    string_mode_sines(x, L, N, window_shape.back().data());
-  }
-  rec.support_uplift_m.assign(window_shape.size(), {});
+  std::vector<double> window_x;
+  for (int station : m.window_supports) window_x.push_back(m.statics->mesh().x_m[station]);
+  rec.support_x_m = window_x;
+  const SinePoints window_points(window_x, L, N, s.catenary.span_count);
+  std::vector<double> window_uplift(window_x.size());
+  rec.support_uplift_m.assign(window_x.size(), {});
   rec.min_dropper_force_N = nd ? 1e300 : 0.0;
   // the contact forces at t_k, from the heads against the wire, then the record
   auto record = [&](long k) {
@@ -176,7 +180,8 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
       tr.wire_uplift_m.push_back(w);
       tr.head_displacement_m.push_back(chains[i] ? states[i].y[0] : w);
     }
-    for (std::size_t j = 0; j < window_shape.size(); ++j) rec.support_uplift_m[j].push_back(dot(cw.q, window_shape[j]));
+    window_points.evaluate(cw.q.data(), window_uplift.data());
+    for (std::size_t j = 0; j < window_x.size(); ++j) rec.support_uplift_m[j].push_back(window_uplift[j]);
     rec.slack_droppers.push_back(static_cast<int>(std::count(slack.begin(), slack.end(), true)));
   };
   // the wire field on the static model's stations: both strings' modes, summed on a fine uniform
@@ -221,7 +226,7 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
             forces[i] = now.force_N(states[i].y[0]);
             chains[i]->step(states[i], now, contact_point(i, w, position(i, k + 1)));
           }
-          cw.add(head_shape[i], forces[i]);
+          add_head_force(forces[i], point_shape[i].data(), head_spread[i].data(), cw.f.size(), cw.f.data());
         }
         // droppers: tension change k (w_messenger - w_contact); a slack dropper carries nothing
         if (nd) {

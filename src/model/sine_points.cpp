@@ -78,8 +78,7 @@ void unfold(const double* __restrict a, const double* __restrict b, const double
     const int width = std::min(P, n - t0);
     const v4 vr = splat4(v_re[m]), vi = splat4(v_im[m]);
     int r = 0;
-    for (; r + 4 <= width; r += 4)
-      store4(g + t0 + r, load4(g + t0 + r) + vr * load4(a + r) + vi * load4(b + r));
+    for (; r + 4 <= width; r += 4) store4(g + t0 + r, load4(g + t0 + r) + vr * load4(a + r) + vi * load4(b + r));
     for (; r < width; ++r) g[t0 + r] += v_re[m] * a[r] + v_im[m] * b[r];
   }
 }
@@ -117,7 +116,7 @@ SinePoints::SinePoints(const std::vector<double>& x, double L, int terms, int pe
     : terms_(terms), period_(2 * std::max(1, periods)), weights_(weights) {
   const int S = period_ / 2, P = period_, blocks = (terms + P - 1) / P;
   const double a = L / S, tol = 1e-9 * std::max(1.0, L);
-  spans_ = (S + 1 + 3) / 4 * 4;  // j = 0..S, padded for rows_times
+  spans_ = (S + 1 + 3) / 4 * 4;    // j = 0..S, padded for rows_times
   const int Pc = (P + 3) / 4 * 4;  // r < P, padded likewise
 
   // each point as j a + s p, 0 <= p <= a / 2, grouped by p

@@ -41,8 +41,8 @@ class SinePoints {
   std::vector<double> weights_;
   std::vector<Group> groups_;
   std::vector<int> point_group_, point_span_, point_sign_;  ///< per point: its group, j and s
-  std::vector<double> w_re_, w_im_;      ///< W^(k j) for k = r + 1, r < P, as [j][r], r padded to 4
-  std::vector<double> w_re_t_, w_im_t_;  ///< the same as [r][j], j padded to 4
+  std::vector<double> w_re_, w_im_;                         ///< W^(k j) for k = r + 1, r < P, as [j][r], r padded to 4
+  std::vector<double> w_re_t_, w_im_t_;                     ///< the same as [r][j], j padded to 4
   // work space, reused by every call (the model steps one string at a time)
   mutable std::vector<double> terms_work_, fold_re_, fold_im_, b_re_, b_im_, span_a_, span_b_;
 };

@@ -6,9 +6,11 @@
 #include <cmath>
 
 #include "fe_catenary.h"
+#include "wide_loops.h"
 
 namespace wirewave {
 
+WIREWAVE_WIDE_LOOP
 void string_mode_sines(double x, double L, int n, double* out) {
   // sin(k t) by sin((k+1) t) = 2 cos t sin(k t) - sin((k-1) t) for the first 2B, then by the same
   // recurrence B apart, sin((k+B) t) = 2 cos(B t) sin(k t) - sin((k-B) t): B lanes at a time
@@ -35,16 +37,16 @@ std::vector<double> string_mode_spread(double L, int n, double width) {
 }
 
 double ModalString::residual_m_N(double x) const {
-  // all modes together give the point-load compliance x (L - x) / (S L); subtract the kept ones
+  // all modes together give the point-load compliance x (L - x) / (S L); subtract the kept ones,
+  // 2 sin^2(k pi x / L) / (S L (k pi / L)^2) each
   const double L = length_m, S = tension_N;
-  double kept = 0.0, s_prev = 0.0, sk = std::sin(M_PI * x / L);
-  const double c2 = 2 * std::cos(M_PI * x / L);
-  for (int k = 1; k <= modes; ++k) {
-    kept += 2 * sk * sk / (S * L * std::pow(k * M_PI / L, 2));
-    const double s_next = c2 * sk - s_prev;
-    s_prev = sk;
-    sk = s_next;
-  }
+  std::vector<double> sines(static_cast<std::size_t>(modes));
+  string_mode_sines(x, L, modes, sines.data());
+  double kept = 0.0;
+  for (int k = 1; k <= modes; ++k)
+    kept +=
+        sines[static_cast<std::size_t>(k - 1)] * sines[static_cast<std::size_t>(k - 1)] / (static_cast<double>(k) * k);
+  kept *= 2 * L / (S * M_PI * M_PI);
   return std::max(0.0, x * (L - x) / (S * L) - kept);
 }
 

@@ -3,13 +3,13 @@
 // (eq. (1)-(4)) advance by the central difference (eq. (13)); the contact is checked at every
 // step; with two or more pantographs each is solved in turn with the others' forces frozen.
 #include <Eigen/Dense>
-#include <unsupported/Eigen/FFT>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <complex>
 #include <memory>
 #include <sstream>
+#include <unsupported/Eigen/FFT>
 
 #include "../model/sine_points.h"
 #include "../model/string_modal.h"
@@ -25,8 +25,8 @@ using Vec = Eigen::VectorXd;
 // sum_k q_k p_k and sum_k q_k s_k p_k, four partial sums of four each (so that they vectorise,
 // always in the same order): the wire at a point and under a head of spread s
 WIREWAVE_WIDE_LOOP
-void point_and_head(const double* __restrict q, const double* __restrict p, const double* __restrict s,
-                    std::size_t n, double& at_point, double& under_head) {
+void point_and_head(const double* __restrict q, const double* __restrict p, const double* __restrict s, std::size_t n,
+                    double& at_point, double& under_head) {
   using namespace wide;
   v4 a0 = {}, a1 = {}, b0 = {}, b1 = {};
   std::size_t k = 0;
@@ -117,7 +117,8 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
   // height there and under the head width l_F (the shapes times the head's spread, eq. (5)); the
   // record of step k and the step from k share them (the modes change only in the step)
   std::vector<std::vector<double>> point_shape(n_pan, std::vector<double>(static_cast<std::size_t>(N))), head_spread;
-  for (std::size_t i = 0; i < n_pan; ++i) head_spread.push_back(string_mode_spread(L, N, s.pantographs[i].head_width_m));
+  for (std::size_t i = 0; i < n_pan; ++i)
+    head_spread.push_back(string_mode_spread(L, N, s.pantographs[i].head_width_m));
   std::vector<double> wire_under_head(n_pan), wire_at_point(n_pan);
   long heads_step = -1;
   auto heads_at = [&](long k) {

@@ -1,6 +1,6 @@
-// The mode shapes under a moving head by their recurrence, and the grouped sine series (src/model/sine_points.h) against the direct sums it replaces: the same
-// sums regrouped, so they agree to rounding for any points, periodic or not, and the transpose is
-// the exact adjoint of the evaluation.
+// The mode shapes under a moving head by their recurrence, and the grouped sine series (src/model/sine_points.h)
+// against the direct sums it replaces: the same sums regrouped, so they agree to rounding for any points, periodic or
+// not, and the transpose is the exact adjoint of the evaluation.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>

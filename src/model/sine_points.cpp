@@ -164,11 +164,14 @@ SinePoints::SinePoints(const std::vector<double>& x, double L, int terms, int pe
 
 void SinePoints::evaluate(const double* c, double* values, const double* minus) const {
   const int P = period_, J = spans_;
-  weigh(c, minus, weights_.empty() ? nullptr : weights_.data(), terms_, terms_work_.data());
+  // the terms as given, or weighted and differenced into the work space
+  const bool plain = !minus && weights_.empty();
+  if (!plain) weigh(c, minus, weights_.empty() ? nullptr : weights_.data(), terms_, terms_work_.data());
+  const double* terms = plain ? c : terms_work_.data();
   for (std::size_t g = 0; g < groups_.size(); ++g) {
     const Group& grp = groups_[g];
     // B(r) = u(r) sum_m c_(m P + r) v(m): the terms with k = r + 1 mod 2S, times E_p(k)
-    fold(terms_work_.data(), grp.v_re.data(), grp.v_im.data(), P, terms_, fold_re_.data(), fold_im_.data());
+    fold(terms, grp.v_re.data(), grp.v_im.data(), P, terms_, fold_re_.data(), fold_im_.data());
     for (int r = 0; r < P; ++r) {
       b_re_[r] = grp.u_re[r] * fold_re_[r] - grp.u_im[r] * fold_im_[r];
       b_im_[r] = grp.u_re[r] * fold_im_[r] + grp.u_im[r] * fold_re_[r];
@@ -194,20 +197,25 @@ void SinePoints::add_transpose(const double* values, double* c, double* minus) c
     span_a_[at] += values[i];
     span_b_[at] += point_sign_[i] * values[i];
   }
-  std::fill(terms_work_.begin(), terms_work_.end(), 0.0);
+  // straight into c, or into the work space to be weighted and given to both
+  const bool plain = !minus && weights_.empty();
+  double* terms = plain ? c : terms_work_.data();
+  if (!plain) std::fill(terms_work_.begin(), terms_work_.end(), 0.0);
   for (std::size_t g = 0; g < groups_.size(); ++g) {
     const Group& grp = groups_[g];
     // A(r) = sum_j a_j Im W^(k j), B(r) = sum_j b_j Re W^(k j); the term k gets
     // Re E_p(k) A + Im E_p(k) B = v_re(m) (A u_re + B u_im) + v_im(m) (B u_re - A u_im)
-    rows_times(w_im_.data(), &span_a_[g * J], J, static_cast<int>(fold_im_.size()), fold_im_.data());
-    rows_times(w_re_.data(), &span_b_[g * J], J, static_cast<int>(fold_re_.size()), fold_re_.data());
+    // (over the spans j = 0..S only: the padding rows are zero)
+    const int rows = P / 2 + 1, cols = static_cast<int>(fold_re_.size());
+    rows_times(w_im_.data(), &span_a_[g * J], rows, cols, fold_im_.data());
+    rows_times(w_re_.data(), &span_b_[g * J], rows, cols, fold_re_.data());
     for (int r = 0; r < P; ++r) {
       b_re_[r] = fold_im_[r] * grp.u_re[r] + fold_re_[r] * grp.u_im[r];
       b_im_[r] = fold_re_[r] * grp.u_re[r] - fold_im_[r] * grp.u_im[r];
     }
-    unfold(b_re_.data(), b_im_.data(), grp.v_re.data(), grp.v_im.data(), P, terms_, terms_work_.data());
+    unfold(b_re_.data(), b_im_.data(), grp.v_re.data(), grp.v_im.data(), P, terms_, terms);
   }
-  spread_back(terms_work_.data(), weights_.empty() ? nullptr : weights_.data(), terms_, c, minus);
+  if (!plain) spread_back(terms_work_.data(), weights_.empty() ? nullptr : weights_.data(), terms_, c, minus);
 }
 
 }  // namespace wirewave

@@ -46,14 +46,17 @@ void check_against_direct(const std::vector<double>& x, double L, int n, int per
   for (std::size_t i = 0; i < x.size(); ++i) CHECK(got[i] == Approx(direct(diff, x[i], L)).margin(1e-10));
 
   // transpose: c_k += w_k sum_i v_i sin(k pi x_i / L) on top of what c held, minus_k -= it
-  std::vector<double> t(c), t_minus(minus);
+  // (and without weights or a second target: straight into c)
+  std::vector<double> t(c), t_minus(minus), t_plain(c);
   sp.add_transpose(v.data(), t.data(), t_minus.data());
+  plain.add_transpose(v.data(), t_plain.data());
   for (int k = 1; k <= n; k += 7) {
     const std::size_t at = static_cast<std::size_t>(k - 1);
     double sum = 0;
     for (std::size_t i = 0; i < x.size(); ++i) sum += v[i] * std::sin(k * M_PI * x[i] / L);
     CHECK(t[at] == Approx(c[at] + w[at] * sum).margin(1e-10));
     CHECK(t_minus[at] == Approx(minus[at] - w[at] * sum).margin(1e-10));
+    CHECK(t_plain[at] == Approx(c[at] + sum).margin(1e-10));
   }
   // the two share work space: an evaluation after a transpose is still the direct sum
   sp.evaluate(c.data(), got.data(), minus.data());

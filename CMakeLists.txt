@@ -39,6 +39,9 @@ if(WIREWAVE_SANITIZE)
   # main) when sanitizers are on; the release build keeps the warning.
   add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
+  # the hot loops without their AVX2 clones (src/model/wide_loops.h): the release tests run the
+  # clone this CPU picks, the sanitizer tests the baseline, so CI covers both
+  add_compile_definitions(WIREWAVE_BASELINE_LOOPS)
 endif()
 
 # version and commit are baked into the binary for run facts

@@ -2,13 +2,10 @@
 // modal coordinates of the contact wire and the messenger (eq. (5)-(7)) and each pantograph
 // (eq. (1)-(4)) advance by the central difference (eq. (13)); the contact is checked at every
 // step; with two or more pantographs each is solved in turn with the others' forces frozen.
-#include <Eigen/Dense>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <complex>
 #include <memory>
-#include <sstream>
 #include <unsupported/Eigen/FFT>
 
 #include "../model/sine_points.h"
@@ -20,8 +17,6 @@
 namespace wirewave {
 
 namespace {
-using Vec = Eigen::VectorXd;
-
 // sum_k q_k p_k and sum_k q_k s_k p_k, four partial sums of four each (so that they vectorise,
 // always in the same order): the wire at a point and under a head of spread s
 WIREWAVE_WIDE_LOOP

@@ -164,6 +164,50 @@ TEST_CASE(
   }
 }
 
+TEST_CASE("string_modal: two pantographs behave like two single runs until a wave from the other can reach them") {
+  // the paper's double case, 200 m apart, against each pantograph alone on the same line. The
+  // strings carry nothing faster than the contact wire's wave speed c, so the trailing one is
+  // alone until the leading one's first wave, running back at c, meets it (t = 200 / (c + v)),
+  // and the leading one until the trailing one's catches up (200 / (c - v)). Before that the runs
+  // agree within 1 % of the static force: the truncated modes spread a suddenly applied force
+  // over the whole line (Dirichlet side lobes, about 0.2 % of the local answer at 200 m for 1200
+  // modes), a band-limited front has a precursor that grows as it nears, and the central
+  // difference runs the highest modes up to 2.4 % fast; so the leading one, whose wave arrives
+  // weak and late, is compared up to 0.8 of its arrival time (0.65 N there, 1 N at 0.9).
+  const std::string both = wwtest::read_file(wwtest::scene_path("paper_simple_double_250.toml"));
+  const auto second = both.find("[[pantograph]]", both.find("[[pantograph]]") + 1), contact = both.find("[contact]");
+  const std::string lead_alone = both.substr(0, second) + both.substr(contact);
+  std::string trail_alone = both.substr(0, both.find("[[pantograph]]")) + both.substr(second);
+  trail_alone.replace(trail_alone.find("offset_m = 200.0\n"), 17, "");
+  trail_alone.replace(trail_alone.find("start_m = 200.0"), 15, "start_m = 0.0\nend_m = 600.0");
+  const Run r2 = run_scene(load_scene_text(both, "both.toml"));
+  const Run lead = run_scene(load_scene_text(lead_alone, "lead.toml"));
+  const Run trail = run_scene(load_scene_text(trail_alone, "trail.toml"));
+  REQUIRE(r2.rec.time_s.size() == lead.rec.time_s.size());
+  REQUIRE(r2.rec.time_s.size() == trail.rec.time_s.size());
+  REQUIRE(trail.rec.pantographs[0].position_m[0] == Approx(0.0).margin(1e-12));
+
+  const double c = std::sqrt(27000.0 / 1.082), v = 250.0 / 3.6, F0 = 116.0;
+  const double reach_trailing = 200.0 / (c + v), reach_leading = 200.0 / (c - v);
+  auto worst = [&](const Run& alone, std::size_t i, double t0, double t1) {
+    double w = 0;
+    for (std::size_t k = 0; k < r2.rec.time_s.size(); ++k)
+      if (r2.rec.time_s[k] >= t0 && r2.rec.time_s[k] < t1)
+        w = std::max(w,
+                     std::abs(r2.rec.pantographs[i].contact_force_N[k] - alone.rec.pantographs[0].contact_force_N[k]));
+    return w;
+  };
+  const double trail_before = worst(trail, 1, 0.0, 0.95 * reach_trailing);
+  const double trail_after = worst(trail, 1, 1.05 * reach_trailing, 1.2 * reach_trailing);
+  const double lead_before = worst(lead, 0, 0.0, 0.8 * reach_leading);
+  INFO("trailing: " << trail_before << " N before " << reach_trailing << " s, " << trail_after << " N after; leading "
+                    << lead_before << " N before " << reach_leading << " s");
+  CHECK(trail_before < 0.01 * F0);
+  CHECK(lead_before < 0.01 * F0);
+  // and the comparison can tell: once the leading one's wave is there, the trailing one differs
+  CHECK(trail_after > 0.1 * F0);
+}
+
 TEST_CASE("string_modal: pantographs solved in turn converge as the step shrinks") {
   auto sd = [](double dt) {
     const SceneDesc s = load_scene(wwtest::scene_path("paper_simple_double_250.toml"),

@@ -4,9 +4,7 @@
 // step; with two or more pantographs each is solved in turn with the others' forces frozen.
 #include <algorithm>
 #include <cmath>
-#include <complex>
 #include <memory>
-#include <unsupported/Eigen/FFT>
 
 #include "../model/sine_points.h"
 #include "../model/string_modal.h"
@@ -180,26 +178,13 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
     for (std::size_t j = 0; j < window_x.size(); ++j) rec.support_uplift_m[j].push_back(window_uplift[j]);
     rec.slack_droppers.push_back(static_cast<int>(std::count(slack.begin(), slack.end(), true)));
   };
-  // the wire field on the static model's stations: both strings' modes, summed on a fine uniform
-  // grid by one FFT per string (a sine series is the imaginary part of a DFT), then read at the
-  // stations by linear interpolation (16 grid points or more per shortest mode's wavelength)
+  // the wire field on the static model's stations: both strings' modes summed there exactly, by
+  // the same grouped sums as the droppers (the stations repeat span by span)
   rec.field_x_m = m.statics->mesh().x_m;
-  std::size_t fft_n = 2;
-  while (fft_n < 16 * static_cast<std::size_t>(N)) fft_n *= 2;
-  const std::size_t grid = fft_n / 2;  // points j = 0 .. grid span the length: x = j L / grid
-  Eigen::FFT<double> fft;
-  std::vector<double> padded(fft_n, 0.0);
-  std::vector<std::complex<double>> spectrum;
+  const SinePoints station_points(rec.field_x_m, L, N, s.catenary.span_count);
   auto field_at_stations = [&](const std::vector<double>& q, std::vector<double>& out) {
-    // sum_k q_k sin(k pi j / grid) = -Im sum_k q_k exp(-2 pi i k j / fft_n)
-    std::copy(q.begin(), q.end(), padded.begin() + 1);
-    fft.fwd(spectrum, padded);
-    for (double x : rec.field_x_m) {
-      const double u = std::clamp(x / sm.contact.length_m, 0.0, 1.0) * static_cast<double>(grid);
-      const std::size_t j = std::min(grid - 1, static_cast<std::size_t>(u));
-      const double a = u - static_cast<double>(j);
-      out.push_back(-((1 - a) * spectrum[j].imag() + a * spectrum[j + 1].imag()));
-    }
+    out.resize(rec.field_x_m.size());
+    station_points.evaluate(q.data(), out.data());
   };
   auto snapshot = [&](long k) {
     WireSnapshot w;

@@ -8,8 +8,9 @@
 //   W = exp(i pi / S), E_p(k) = exp(i k pi p / L),
 // and W^(k j) depends on k only through k mod 2S. Writing k = m 2S + r + 1, E_p(k) = u_p(r) v_p(m)
 // splits too, so one pass over the n terms per group (with a scalar per block of 2S terms) serves
-// every span. The same sums regrouped: exact to rounding whatever the points (a point alone in its
-// group costs about four times the direct sum, so it is never much worse).
+// every span. The same sums regrouped, exact to rounding whatever the points (places in the span
+// that differ by less than 1e-9 L share a group; a point alone in its group costs about four
+// times the direct sum, so it is never much worse).
 #include <vector>
 
 namespace wirewave {

@@ -2,6 +2,8 @@
 // A sine series sum_k w_k c_k sin(k pi x / L), k = 1..n, at a fixed set of points (droppers,
 // supports), and its transpose (point forces projected onto the modes, c_k += w_k sum_i v_i
 // sin(k pi x_i / L)); w_k is an optional weight per term (a dropper clamp's spreading factor).
+// The string model uses it for the dropper forces T_i of the paper's eq. (5), spread over l_T,
+// for the supports, and for the wire field at fixed stations.
 // Done point by point this is n multiply-adds per point and dominated the string model's step;
 // here the points are grouped by their place in the span, because a catenary repeats span by span:
 //   x = j a + s p, a = L / S the span, s = +-1, so sin(k pi x / L) = Im(W^(k j) E_p(k)^s),

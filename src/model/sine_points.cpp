@@ -201,12 +201,12 @@ void SinePoints::add_transpose(const double* values, double* c, double* minus) c
   const bool plain = !minus && weights_.empty();
   double* terms = plain ? c : terms_work_.data();
   if (!plain) std::fill(terms_work_.begin(), terms_work_.end(), 0.0);
+  // A(r) = sum_j a_j Im W^(k j), B(r) = sum_j b_j Re W^(k j) over the spans j = 0..S only (the
+  // padding rows are zero); the term k gets
+  // Re E_p(k) A + Im E_p(k) B = v_re(m) (A u_re + B u_im) + v_im(m) (B u_re - A u_im)
+  const int rows = P / 2 + 1, cols = static_cast<int>(fold_re_.size());
   for (std::size_t g = 0; g < groups_.size(); ++g) {
     const Group& grp = groups_[g];
-    // A(r) = sum_j a_j Im W^(k j), B(r) = sum_j b_j Re W^(k j); the term k gets
-    // Re E_p(k) A + Im E_p(k) B = v_re(m) (A u_re + B u_im) + v_im(m) (B u_re - A u_im)
-    // (over the spans j = 0..S only: the padding rows are zero)
-    const int rows = P / 2 + 1, cols = static_cast<int>(fold_re_.size());
     rows_times(w_im_.data(), &span_a_[g * J], rows, cols, fold_im_.data());
     rows_times(w_re_.data(), &span_b_[g * J], rows, cols, fold_re_.data());
     for (int r = 0; r < P; ++r) {

@@ -153,12 +153,10 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
   // recording: the uplift at the contact point is the modes plus the left-out modes' static answer
   Recording rec;
   rec.pantographs.resize(n_pan);
-  std::vector<double> window_x;
-  for (int station : m.window_supports) window_x.push_back(m.statics->mesh().x_m[station]);
-  rec.support_x_m = window_x;
-  const SinePoints window_points(window_x, L, N, s.catenary.span_count);
-  std::vector<double> window_uplift(window_x.size());
-  rec.support_uplift_m.assign(window_x.size(), {});
+  for (int station : m.window_supports) rec.support_x_m.push_back(m.statics->mesh().x_m[station]);
+  const SinePoints window_points(rec.support_x_m, L, N, s.catenary.span_count);
+  std::vector<double> window_uplift(rec.support_x_m.size());
+  rec.support_uplift_m.assign(rec.support_x_m.size(), {});
   rec.min_dropper_force_N = nd ? 1e300 : 0.0;
   // the contact forces at t_k, from the heads against the wire, then the record
   auto record = [&](long k) {
@@ -175,7 +173,7 @@ Recording simulate_string_modal(const Model& m, const ProgressFn& progress, cons
       tr.head_displacement_m.push_back(chains[i] ? states[i].y[0] : w);
     }
     window_points.evaluate(cw.q.data(), window_uplift.data());
-    for (std::size_t j = 0; j < window_x.size(); ++j) rec.support_uplift_m[j].push_back(window_uplift[j]);
+    for (std::size_t j = 0; j < window_uplift.size(); ++j) rec.support_uplift_m[j].push_back(window_uplift[j]);
     rec.slack_droppers.push_back(static_cast<int>(std::count(slack.begin(), slack.end(), true)));
   };
   // the wire field on the static model's stations: both strings' modes summed there exactly, by

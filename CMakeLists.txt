@@ -78,6 +78,7 @@ add_library(wirewave_lib
   src/io/read_simulation.cpp
   src/io/png.cpp
   src/io/csv.cpp
+  src/io/interrupt.cpp
   src/render/frames.cpp
   src/render/draw_list.cpp
   src/render/gl_backend.cpp

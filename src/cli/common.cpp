@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "wirewave/error.h"
+#include "wirewave/interrupt.h"
 #include "wirewave/output.h"
 #include "wirewave/plots.h"
 #include "wirewave/render.h"
@@ -70,6 +71,9 @@ int guarded(const std::function<int()>& body) {
     std::cerr << e.problems().size() << " problem" << (e.problems().size() == 1 ? "" : "s")
               << " in the input; nothing was written\n";
     return 2;
+  } catch (const Interrupted& e) {
+    std::cerr << "wirewave: " << e.what() << "; nothing was written (a previous output is unchanged)\n";
+    return 128 + e.signal();
   } catch (const RunError& e) {
     std::cerr << "error: " << e.what() << "\nno output was written\n";
     return 1;

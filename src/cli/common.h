@@ -40,7 +40,8 @@ CompletedRun run_scene(const SceneArgs& args, const std::string& label, bool fra
 /// The same from a simulate folder made from this scene (throws SceneError if it does not match).
 CompletedRun reuse_run(const SceneArgs& args, const std::string& dir);
 
-/// Run a subcommand body: SceneError -> exit 2, RunError -> exit 1, other errors -> exit 1.
+/// Run a subcommand body: SceneError -> exit 2, RunError -> exit 1, Interrupted -> 128 + signal,
+/// other errors -> exit 1.
 int guarded(const std::function<int()>& body);
 
 /// The bundled default scene (the EN 50318:2002 reference case at 250 km/h).

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "subcommands.h"
+#include "wirewave/interrupt.h"
 #include "wirewave/version.h"
 
 int main(int argc, char** argv) {
@@ -26,5 +27,6 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;  // usage errors are bad input too
   }
+  wirewave::install_interrupt_handlers();  // SIGINT/SIGTERM stop a run cleanly (wirewave/interrupt.h)
   return run ? run() : 2;
 }

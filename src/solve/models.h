@@ -5,6 +5,7 @@
 #include <string>
 
 #include "wirewave/error.h"
+#include "wirewave/interrupt.h"
 #include "wirewave/simulate.h"
 
 namespace wirewave {
@@ -18,7 +19,8 @@ Recording simulate_fe(const Model& model, const ProgressFn& progress, const std:
 
 /// The loop every model runs: record t_0, then for k = 0 .. steps-1 advance from t_k to t_{k+1},
 /// record every `record_every` steps (t = k dt, never accumulated), keep the wire field at each
-/// of `field_steps` (`snapshot(k)`, after the record of that step), report progress now and then.
+/// of `field_steps` (`snapshot(k)`, after the record of that step), report progress now and then
+/// (and throw Interrupted then, after SIGINT/SIGTERM).
 template <typename Advance, typename Record, typename Snapshot>
 void run_time_loop(const Model& m, const ProgressFn& progress, Recording& rec, const std::vector<long>& field_steps,
                    Advance&& advance, Record&& record, Snapshot&& snapshot) {
@@ -36,7 +38,11 @@ void run_time_loop(const Model& m, const ProgressFn& progress, Recording& rec, c
     advance(k);
     if ((k + 1) % m.record_every == 0) record(k + 1);
     snapshots_at(k + 1);
-    if (progress && (k + 1) % report_every == 0) progress(static_cast<double>(k + 1) / static_cast<double>(m.steps));
+    // now and then: stop on SIGINT/SIGTERM, report progress
+    if ((k + 1) % report_every == 0) {
+      check_interrupt();
+      if (progress) progress(static_cast<double>(k + 1) / static_cast<double>(m.steps));
+    }
   }
   rec.steps = m.steps;
 }

@@ -79,6 +79,7 @@ add_library(wirewave_lib
   src/io/png.cpp
   src/io/csv.cpp
   src/io/interrupt.cpp
+  src/io/output_folder.cpp
   src/render/frames.cpp
   src/render/draw_list.cpp
   src/render/gl_backend.cpp

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "wirewave/metrics.h"
+#include "wirewave/output_folder.h"
 #include "wirewave/model.h"
 #include "wirewave/recording.h"
 
@@ -62,11 +63,6 @@ struct SimulationFiles {
 /// line and the key) when a file is missing or malformed, or the folder was made from a
 /// different scene (every differing key is listed).
 SimulationFiles read_simulation_files(const std::string& dir, const Model& model);
-
-/// Write files into `dir` atomically: they go to a temporary sibling folder that is renamed
-/// into place at the end, so a failure leaves an existing `dir` untouched.
-/// `fill(tmp_dir)` writes the files; throws std::runtime_error on I/O failure.
-void write_dir_atomically(const std::string& dir, const std::function<void(const std::string&)>& fill);
 
 /// Write `text` to `path`; throws std::runtime_error if it cannot.
 void write_text_file(const std::string& path, const std::string& text);

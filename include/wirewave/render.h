@@ -163,7 +163,8 @@ class VideoWriter {
   void close();
 
  private:
-  std::FILE* pipe_ = nullptr;
+  int fd_ = -1;    // write end of ffmpeg's standard input
+  int pid_ = -1;   // the ffmpeg process
   std::string path_;
   std::size_t frame_bytes_ = 0;
 };
@@ -171,7 +172,8 @@ class VideoWriter {
 /// Whether ffmpeg is on the PATH.
 bool ffmpeg_available();
 
-/// Throw RunError naming what needs ffmpeg and how to install it, when it is not on the PATH.
+/// Throw SceneError (exit 2, at --format) naming what needs ffmpeg and how to install it, when it
+/// is not on the PATH: a run that cannot make its video is refused before it starts.
 void require_ffmpeg(const std::string& what_needs_it);
 
 /// The animation of a report, written into `dir`: every frame of the run at the scene's render

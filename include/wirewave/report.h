@@ -63,9 +63,11 @@ using AnimationMaker = std::function<ReportAnimation(const std::string& dir)>;
 
 /// Write the report into `dir` (atomically: a failure leaves a previous report intact); with
 /// `compared` not empty it holds a model comparison section (table and overlaid forces); with
-/// `animation` it embeds the video, its GIF fallback and the key frames.
+/// `animation` it embeds the video, its GIF fallback and the key frames. `inputs` are the run's
+/// input files and folders, which the report folder may not contain (output_folder.h).
 ReportTiming write_report(const std::string& dir, const Model& model, const Recording& rec,
                           const std::vector<std::vector<double>>& filtered, const Metrics& metrics,
-                          const std::vector<ComparedModel>& compared = {}, const AnimationMaker& animation = {});
+                          const std::vector<ComparedModel>& compared = {}, const AnimationMaker& animation = {},
+                          const std::vector<std::string>& inputs = {});
 
 }  // namespace wirewave

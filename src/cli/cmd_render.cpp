@@ -23,6 +23,8 @@ struct RenderArgs : SceneArgs {
 };
 
 int render(const RenderArgs& a) {
+  const std::vector<std::string> inputs = {scene_path_of(a), a.from_dir};
+  check_output_dir(a.out_dir, inputs);  // refused before the run, not after it
   SceneDesc scene = load(a);
   View view;
   try {
@@ -84,7 +86,7 @@ int render(const RenderArgs& a) {
       gif_from_video(mp4, dir + "/preview.gif", std::min(o.width_px, 480), std::min(fps, 15.0));
       std::filesystem::remove(mp4);
     }
-  });
+  }, inputs);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!a.quiet)
     std::printf("%zu frames (%s view, %d x %d, %.6g fps, t = k / fps up to %.3f s) in %.2f s (%.1f frames/s; simulation "

@@ -1,14 +1,18 @@
 // wirewave report [SCENE] [-o DIR]: run a scene and write its HTML report folder.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include "common.h"
 #include "subcommands.h"
 #include "wirewave/error.h"
+#include "wirewave/output_folder.h"
 #include "wirewave/render.h"
 #include "wirewave/report.h"
 
 namespace wirewave::cli {
+
+namespace fs = std::filesystem;
 
 namespace {
 struct ReportArgs : SceneArgs {
@@ -49,20 +53,27 @@ std::vector<ComparedModel> compare_models(const ReportArgs& args, const Complete
 }
 
 int report(const ReportArgs& args) {
+  // the folder (default reports/<scene file name>), refused before the run, not after it
+  const std::string scene_file = scene_path_of(args);
+  std::string dir = args.out_dir;
+  if (dir.empty()) {
+    const std::string stem = fs::path(scene_file).stem().string();
+    if (stem.empty() || stem == "." || stem == ".." || stem.find_first_of("/\\") != std::string::npos)
+      throw scene_error({scene_file, 0, 0}, "--output",
+                        "the scene file name gives no report folder name (give the folder with -o)");
+    dir = "reports/" + stem;
+  }
+  const std::vector<std::string> inputs = {scene_file, args.from_dir};
+  check_output_dir(dir, inputs);
   const CompletedRun run =
       args.from_dir.empty() ? run_scene(args, "simulate", !args.no_animation) : reuse_run(args, args.from_dir);
   // from a simulate folder, the animation needs its frames (simulate --frames)
   const bool animate = !args.no_animation && has_frame_fields(run.model, run.rec, run.scene.render.fps);
   const Metrics mt = compute_metrics(run.model, run.rec, run.filtered);
-  std::string dir = args.out_dir;
-  if (dir.empty()) {
-    std::string stem = run.scene.source_path.substr(run.scene.source_path.find_last_of('/') + 1);
-    dir = "reports/" + stem.substr(0, stem.rfind('.'));
-  }
   const auto compared = args.compare_models ? compare_models(args, run, mt) : std::vector<ComparedModel>{};
   AnimationMaker animation;
   if (animate) animation = [&](const std::string& d) { return write_report_animation(d, run.model, run.rec); };
-  const ReportTiming t = write_report(dir, run.model, run.rec, run.filtered, mt, compared, animation);
+  const ReportTiming t = write_report(dir, run.model, run.rec, run.filtered, mt, compared, animation, inputs);
   if (!args.quiet)
     std::printf("wrote %s/index.html (simulation %.2f s%s, figures %.2f s, animation %.2f s, writing %.2f s)\n",
                 dir.c_str(), run.rec.wall_time_s, args.from_dir.empty() ? "" : ", reused", t.plots_s, t.animation_s,

@@ -17,14 +17,17 @@ struct SimulateArgs : SceneArgs {
 };
 
 int simulate_cmd(const SimulateArgs& args) {
+  const std::vector<std::string> inputs = {scene_path_of(args)};
+  check_output_dir(args.out_dir, inputs);  // refused before the run, not after it
   const CompletedRun run = run_scene(args, "simulate", args.frames);
   const SceneDesc& scene = run.scene;
   const Model& m = run.model;
   const Recording& rec = run.rec;
   const auto& filtered = run.filtered;
   const Metrics mt = compute_metrics(m, rec, filtered);
-  write_dir_atomically(args.out_dir,
-                       [&](const std::string& dir) { write_simulation_files(dir, m, rec, filtered, mt, args.frames); });
+  write_dir_atomically(
+      args.out_dir, [&](const std::string& dir) { write_simulation_files(dir, m, rec, filtered, mt, args.frames); },
+      inputs);
   if (args.quiet) return 0;
   std::printf("%s: %s model, %.1f km/h, %.2f s simulated in %.3f s (real-time factor %.0f)\n", scene.name.c_str(),
               scene.run.model.c_str(), scene.run.speed_kmh, m.duration_s(), rec.wall_time_s,
@@ -48,7 +51,7 @@ void register_simulate(CLI::App& app, std::function<int()>& run) {
   auto args = std::make_shared<SimulateArgs>();
   auto* sub = app.add_subcommand("simulate", "run a scene and write series.csv, metrics.json, elasticity.csv");
   add_scene_args(sub, *args);
-  sub->add_option("-o,--output", args->out_dir, "output folder (replaced as a whole when the run succeeds)")
+  sub->add_option("-o,--output", args->out_dir, "output folder: new, empty or an earlier wirewave output (replaced as a whole when the run succeeds)")
       ->required();
   sub->add_flag("--frames", args->frames,
                 "also keep the wire field around every frame time (render.fps) in frames.bin, for render --from and "

@@ -59,6 +59,8 @@ void shard_of(const std::string& arg, int* k, int* n) {
 int sweep(const SweepArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   Study st = is_study_file(a.input) ? load_study(a.input) : study_of_scene(a.input, {});
+  const std::vector<std::string> inputs = {a.input, st.scene_path};
+  check_output_dir(a.out_dir, inputs);  // refused before the cases run, not after them
   st.sets.insert(st.sets.end(), a.sets.begin(), a.sets.end());
   if (a.one_at_a_time) st.design = "one_at_a_time";
   for (const auto& v : a.vary) add_vary(st, v);
@@ -96,7 +98,7 @@ int sweep(const SweepArgs& a) {
     write_text_file(dir + "/results.csv", results_csv(header, rows));
     write_text_file(dir + "/study.toml", study_toml(st, static_cast<int>(all.size()), shard, shards));
     write_study_report(dir, st, header, rows);
-  });
+  }, inputs);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!a.quiet)
     std::printf("%zu cases (%d failed) in %.1f s: %.1f cases per minute; wrote %s/{results.csv,index.html}\n",
@@ -105,6 +107,7 @@ int sweep(const SweepArgs& a) {
 }
 
 int merge(const MergeArgs& a) {
+  check_output_dir(a.out_dir, a.dirs);
   // every share must come from the same study and the shares must cover it exactly once
   Study st;
   std::string reference;
@@ -146,7 +149,7 @@ int merge(const MergeArgs& a) {
     for (const auto& d : a.dirs)
       if (fs::exists(d + "/cases")) fs::copy(d + "/cases", dir + "/cases", fs::copy_options::recursive);
     write_study_report(dir, st, header, rows);
-  });
+  }, a.dirs);
   if (!a.quiet) std::printf("merged %zu shares, %d cases into %s\n", a.dirs.size(), total, a.out_dir.c_str());
   return 0;
 }

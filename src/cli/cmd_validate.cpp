@@ -20,6 +20,7 @@ struct ValidateArgs {
 };
 
 int validate(const ValidateArgs& args) {
+  check_output_dir(args.out_dir);  // refused before the runs, not after them
   std::ostringstream json;
   json << "{\n  \"schema_version\": 1,\n  \"standard\": \"EN 50318:2002\",\n  \"cases\": [\n";
   bool all_pass = true;

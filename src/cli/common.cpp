@@ -30,10 +30,12 @@ void add_scene_args(CLI::App* app, SceneArgs& args, bool scene_required) {
   app->add_flag("-q,--quiet", args.quiet, "no progress bar or summary on the terminal");
 }
 
+std::string scene_path_of(const SceneArgs& args) { return args.scene.empty() ? default_scene_path() : args.scene; }
+
 SceneDesc load(const SceneArgs& args) {
   std::vector<Override> overrides;
   for (const auto& s : args.sets) overrides.push_back(parse_override(s));
-  return load_scene(args.scene.empty() ? default_scene_path() : args.scene, overrides);
+  return load_scene(scene_path_of(args), overrides);
 }
 
 CompletedRun run_scene(const SceneArgs& args, const std::string& label, bool frames) {

@@ -21,6 +21,9 @@ struct SceneArgs {
 /// Add SCENE (positional; optional when `default_scene` is not empty), --set and --quiet.
 void add_scene_args(CLI::App* app, SceneArgs& args, bool scene_required = true);
 
+/// The scene file a command reads (the bundled default when none is given).
+std::string scene_path_of(const SceneArgs& args);
+
 /// Load the scene with its overrides (throws SceneError).
 SceneDesc load(const SceneArgs& args);
 

@@ -1,11 +1,8 @@
-// series.csv, metrics.json, elasticity.csv, and the all-or-nothing folder write.
+// series.csv, metrics.json, elasticity.csv and the other files of a simulate folder.
 #include "wirewave/output.h"
-
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -16,8 +13,6 @@
 #include "wirewave/version.h"
 
 namespace wirewave {
-
-namespace fs = std::filesystem;
 
 namespace {
 // shortest text that reads back to the same double
@@ -240,29 +235,6 @@ void write_text_file(const std::string& path, const std::string& text) {
   f << text;
   f.close();
   if (!f) throw std::runtime_error("cannot write " + path);
-}
-
-void write_dir_atomically(const std::string& dir, const std::function<void(const std::string&)>& fill) {
-  fs::path target = fs::absolute(dir).lexically_normal();
-  if (target.filename().empty()) target = target.parent_path();
-  fs::create_directories(target.parent_path());
-  // a fresh temporary sibling on the same file system, so the rename is atomic
-  const std::string stem = "." + target.filename().string() + ".tmp-" + std::to_string(::getpid());
-  fs::path tmp = target.parent_path() / stem;
-  fs::remove_all(tmp);
-  fs::create_directory(tmp);
-  try {
-    fill(tmp.string());
-  } catch (...) {
-    fs::remove_all(tmp);
-    throw;
-  }
-  // swap: old folder aside, new one in, old one removed
-  fs::path old = target.parent_path() / ("." + target.filename().string() + ".old-" + std::to_string(::getpid()));
-  const bool had = fs::exists(target);
-  if (had) fs::rename(target, old);
-  fs::rename(tmp, target);
-  if (had) fs::remove_all(old);
 }
 
 }  // namespace wirewave

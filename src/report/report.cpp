@@ -118,7 +118,8 @@ std::string animation_html(const ReportAnimation& a) {
 
 ReportTiming write_report(const std::string& dir, const Model& m, const Recording& rec,
                           const std::vector<std::vector<double>>& filtered, const Metrics& mt,
-                          const std::vector<ComparedModel>& compared, const AnimationMaker& animation) {
+                          const std::vector<ComparedModel>& compared, const AnimationMaker& animation,
+                          const std::vector<std::string>& inputs) {
   ReportTiming timing;
   const auto t0 = std::chrono::steady_clock::now();
   const auto figures = standard_figures(m, rec, filtered, mt);
@@ -284,7 +285,7 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
     write_text_file(d + "/index.html", page_head + anim + o.str());
     for (const auto& [name, bytes] : files) write_text_file(d + "/" + name, bytes);
     write_simulation_files(d, m, rec, filtered, mt);
-  });
+  }, inputs);
   const auto t2 = std::chrono::steady_clock::now();
   timing.plots_s = std::chrono::duration<double>(t1 - t0).count();
   timing.writing_s = std::chrono::duration<double>(t2 - t1).count() - timing.animation_s;

@@ -1,0 +1,280 @@
+// Output folders wirewave owns: refusal rules, the manifest, and the locked all-or-nothing swap.
+#include "wirewave/output_folder.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "wirewave/error.h"
+#include "wirewave/interrupt.h"
+
+namespace wirewave {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kManifestHeader = "wirewave-manifest 1";
+constexpr const char* kIncompleteName = ".wirewave-incomplete";
+
+// a path for a message: quoted, control characters escaped, long ones shortened
+std::string shown(const fs::path& p) {
+  const std::string s = p.string();
+  std::string o = "'";
+  for (unsigned char c : s.substr(0, 240)) {
+    if (c < 0x20 || c == 0x7f) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02x", c);
+      o += b;
+    } else {
+      o += static_cast<char>(c);
+    }
+  }
+  if (s.size() > 240) o += "...";
+  return o + "'";
+}
+
+SceneError refused(const std::string& option, const std::string& message) {
+  return scene_error({option, 0, 0}, option, message);
+}
+
+// absolute, with the symbolic links of its existing part resolved, without a trailing slash
+fs::path resolved(const fs::path& p) {
+  std::error_code ec;
+  fs::path r = fs::weakly_canonical(fs::absolute(p), ec);
+  if (ec) r = fs::absolute(p).lexically_normal();
+  if (r.filename().empty() && r.has_parent_path() && r != r.root_path()) r = r.parent_path();
+  return r;
+}
+
+// `inner` is `outer` or below it (both resolved)
+bool is_within(const fs::path& inner, const fs::path& outer) {
+  auto i = inner.begin();
+  for (auto o = outer.begin(); o != outer.end(); ++o, ++i) {
+    if (o->empty()) continue;
+    if (i == inner.end() || *i != *o) return false;
+  }
+  return true;
+}
+
+// one entry of a folder as the manifest records it
+struct Entry {
+  char kind = 'f';             // 'f' file, 'd' folder, 'l' symbolic link or other
+  unsigned long long size = 0;  // bytes (files)
+  long long mtime_ns = 0;       // modification time (files)
+};
+
+bool lstat_entry(const fs::path& p, Entry& e) {
+  struct stat st {};
+  if (::lstat(p.c_str(), &st) != 0) return false;
+  e.kind = S_ISREG(st.st_mode) ? 'f' : S_ISDIR(st.st_mode) ? 'd' : 'l';
+  e.size = e.kind == 'f' ? static_cast<unsigned long long>(st.st_size) : 0;
+  e.mtime_ns = e.kind == 'f' ? static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec : 0;
+  return true;
+}
+
+// every entry below `root` (relative paths, symbolic links not followed), without the manifest
+std::map<std::string, Entry> list_entries(const fs::path& root) {
+  std::map<std::string, Entry> out;
+  for (auto it = fs::recursive_directory_iterator(root, fs::directory_options::none);
+       it != fs::recursive_directory_iterator(); ++it) {
+    const std::string rel = it->path().lexically_relative(root).string();
+    if (rel == kManifestName) continue;
+    Entry e;
+    if (lstat_entry(it->path(), e)) out[rel] = e;
+  }
+  return out;
+}
+
+std::string manifest_text(const std::map<std::string, Entry>& entries) {
+  std::ostringstream o;
+  o << kManifestHeader << "\n"
+    << "# Every entry wirewave wrote in this folder: kind (f file, d folder), size, modification time [ns], path.\n"
+    << "# wirewave replaces this folder only while it holds these entries alone, unchanged.\n";
+  for (const auto& [path, e] : entries) o << e.kind << ' ' << e.size << ' ' << e.mtime_ns << ' ' << path << "\n";
+  return o.str();
+}
+
+// the manifest of a folder; false when it has none or it is not wirewave's
+bool read_manifest(const fs::path& dir, std::map<std::string, Entry>& entries) {
+  std::ifstream in(dir / kManifestName, std::ios::binary);
+  std::string line;
+  if (!in || !std::getline(in, line) || line != kManifestHeader) return false;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    Entry e;
+    std::string path;
+    ls >> e.kind >> e.size >> e.mtime_ns;
+    ls.get();
+    std::getline(ls, path);
+    if (!ls.eof() && ls.fail()) return false;
+    entries[path] = e;
+  }
+  return true;
+}
+
+// an existing target may be replaced: an empty folder, or a wirewave folder exactly as it wrote it
+void check_existing(const fs::path& target, const std::string& option) {
+  Entry self;
+  if (!lstat_entry(target, self)) return;  // nothing there yet
+  if (self.kind == 'l')
+    throw refused(option, shown(target) + " is a symbolic link or a special file: wirewave writes only real folders "
+                                          "(give the folder it points to, or a new folder)");
+  if (self.kind == 'f')
+    throw refused(option, shown(target) + " is a file, not a folder: wirewave never replaces it (give a new folder name)");
+  if (fs::is_empty(target)) return;
+  std::map<std::string, Entry> wrote;
+  if (!read_manifest(target, wrote))
+    throw refused(option, shown(target) + " exists and was not written by wirewave (it has no " + kManifestName +
+                              "): wirewave replaces only its own output folders (give a new or empty folder)");
+  std::vector<std::string> foreign, changed;
+  for (const auto& [path, e] : list_entries(target)) {
+    const auto w = wrote.find(path);
+    if (w == wrote.end() || w->second.kind != e.kind)
+      foreign.push_back(path);
+    else if (e.kind == 'f' && (w->second.size != e.size || w->second.mtime_ns != e.mtime_ns))
+      changed.push_back(path);
+  }
+  auto some = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (std::size_t i = 0; i < v.size() && i < 3; ++i) s += (i ? ", " : "") + shown(v[i]);
+    return v.size() > 3 ? s + " and " + std::to_string(v.size() - 3) + " more" : s;
+  };
+  if (!foreign.empty())
+    throw refused(option, shown(target) + " holds entries wirewave did not write (" + some(foreign) +
+                              "): move them out or give another folder; wirewave never removes them");
+  if (!changed.empty())
+    throw refused(option, shown(target) + " holds files changed since wirewave wrote them (" + some(changed) +
+                              "): copy them elsewhere or give another folder; wirewave never overwrites them");
+}
+
+// the folder to write: the resolved parent and the name as given
+fs::path target_of(const std::string& dir) {
+  fs::path lex = fs::absolute(fs::path(dir)).lexically_normal();
+  if (lex.filename().empty() && lex != lex.root_path()) lex = lex.parent_path();
+  if (lex == lex.root_path()) return lex;
+  return resolved(lex.parent_path()) / lex.filename();
+}
+
+// an exclusive lock on a folder (flock on its descriptor; no lock file is left behind)
+class FolderLock {
+ public:
+  explicit FolderLock(const fs::path& dir) : fd_(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
+    if (fd_ < 0) throw fs::filesystem_error("cannot open the folder to lock it", dir, std::error_code(errno, std::generic_category()));
+    while (::flock(fd_, LOCK_EX) != 0) {
+      if (errno != EINTR) break;
+      check_interrupt();
+    }
+  }
+  ~FolderLock() { ::close(fd_); }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_;
+};
+
+// temporary and set-aside folders of wirewave processes that died (killed hard) beside `target`
+void remove_stale(const fs::path& parent, const std::string& name) {
+  std::error_code ec;
+  for (const auto& de : fs::directory_iterator(parent, ec)) {
+    const std::string n = de.path().filename().string();
+    for (const char* kind : {".wirewave-tmp-", ".wirewave-old-"}) {
+      const std::string prefix = "." + name + kind;
+      if (n.size() <= prefix.size() || n.compare(0, prefix.size(), prefix) != 0) continue;
+      const std::string digits = n.substr(prefix.size());
+      if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+      const pid_t pid = static_cast<pid_t>(std::atol(digits.c_str()));
+      if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;
+      std::error_code rm;
+      fs::remove_all(de.path(), rm);
+    }
+  }
+}
+
+}  // namespace
+
+void check_output_dir(const std::string& dir, const std::vector<std::string>& inputs, const std::string& option) {
+  if (dir.empty()) throw refused(option, "empty folder name (give the folder to write, e.g. -o out)");
+  const fs::path target = target_of(dir);
+  const fs::path real = resolved(target);
+  if (real == real.root_path())
+    throw refused(option, shown(dir) + " is the root folder: wirewave never replaces it (give a new folder)");
+  // the working folder, the home folder and the inputs are never inside what gets replaced
+  if (is_within(resolved(fs::current_path()), real))
+    throw refused(option, shown(dir) + " is the working folder or a parent of it: wirewave never replaces it "
+                                       "(give a new subfolder, e.g. -o out)");
+  if (const char* home = std::getenv("HOME"); home && *home && is_within(resolved(home), real))
+    throw refused(option, shown(dir) + " is the home folder or a parent of it: wirewave never replaces it "
+                                       "(give a new subfolder)");
+  // a file or link is named as such before it is named as an input
+  if (Entry self; lstat_entry(target, self) && self.kind != 'd') check_existing(target, option);
+  for (const auto& in : inputs)
+    if (!in.empty() && is_within(resolved(in), real))
+      throw refused(option, shown(dir) + " holds " + shown(in) +
+                                ", an input of this run: wirewave never replaces its own inputs (give another folder)");
+  check_existing(target, option);
+}
+
+void write_dir_atomically(const std::string& dir, const std::function<void(const std::string&)>& fill,
+                          const std::vector<std::string>& inputs, const std::string& option) {
+  check_output_dir(dir, inputs, option);
+  const fs::path target = target_of(dir);
+  const fs::path parent = target.parent_path();
+  const std::string name = target.filename().string();
+  const std::string pid = std::to_string(::getpid());
+  fs::create_directories(parent);
+  remove_stale(parent, name);
+
+  // a fresh temporary sibling on the same file system, so the rename is atomic
+  const fs::path tmp = parent / ("." + name + ".wirewave-tmp-" + pid);
+  const fs::path old = parent / ("." + name + ".wirewave-old-" + pid);
+  fs::remove_all(tmp);
+  fs::create_directory(tmp);
+  try {
+    { std::ofstream(tmp / kIncompleteName) << "a wirewave run (process " << pid << ") is writing this folder\n"; }
+    fill(tmp.string());
+    check_interrupt();  // a signal during fill: no swap
+    fs::remove(tmp / kIncompleteName);
+    {
+      std::ofstream m(tmp / kManifestName, std::ios::binary);
+      m << manifest_text(list_entries(tmp));
+      m.close();
+      if (!m) throw fs::filesystem_error("cannot write the manifest", tmp / kManifestName, std::make_error_code(std::errc::io_error));
+    }
+    // swap under the parent's lock: the old folder aside, the new one in, the old one removed
+    bool had = false;
+    {
+      FolderLock lock(parent);
+      check_existing(target, option);  // it may have changed while this run was computing
+      Entry e;
+      had = lstat_entry(target, e);
+      if (had) fs::rename(target, old);
+      std::error_code ec;
+      fs::rename(tmp, target, ec);
+      if (ec) {
+        if (had) fs::rename(old, target);
+        throw fs::filesystem_error("cannot move the new folder into place", tmp, target, ec);
+      }
+    }
+    if (had) fs::remove_all(old);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+}
+
+}  // namespace wirewave

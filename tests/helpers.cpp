@@ -77,12 +77,13 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
-CliRun run_cli(const std::string& args) {
+CliRun run_cli(const std::string& args, const std::string& cwd, const std::string& env) {
   // a capture folder of its own: ctest runs test cases in parallel processes
   static int calls = 0;
   const std::string dir = temp_dir("cli-capture-" + std::to_string(::getpid()) + "-" + std::to_string(++calls));
   const std::string out = dir + "/out.txt", err = dir + "/err.txt";
-  const std::string cmd = std::string("'") + WIREWAVE_EXE + "' " + args + " >'" + out + "' 2>'" + err + "' </dev/null";
+  const std::string cmd = (cwd.empty() ? std::string() : "cd '" + cwd + "' && ") + (env.empty() ? "" : "env " + env + " ") +
+                          "'" + WIREWAVE_EXE + "' " + args + " >'" + out + "' 2>'" + err + "' </dev/null";
   const int status = std::system(cmd.c_str());
   CliRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -35,8 +35,9 @@ struct CliRun {
   std::string out, err;
 };
 
-/// Run the wirewave executable with arguments (shell-quoted by the caller).
-CliRun run_cli(const std::string& args);
+/// Run the wirewave executable with arguments (shell-quoted by the caller); with `cwd` not
+/// empty, from that folder (and `env` is prefixed, e.g. "HOME=/x").
+CliRun run_cli(const std::string& args, const std::string& cwd = "", const std::string& env = "");
 
 /// A fresh, empty temporary folder under the build tree.
 std::string temp_dir(const std::string& name);

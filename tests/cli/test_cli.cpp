@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "../helpers.h"
@@ -156,9 +157,15 @@ TEST_CASE("cli: check prints the derived quantities and warns above v/c = 0.7") 
 TEST_CASE("cli: bad input exits 2 with one located line per problem and leaves outputs untouched") {
   const std::string dir = wwtest::temp_dir("bad-input");
   const std::string out = dir + "/out";
-  fs::create_directories(out);
-  std::ofstream(out + "/sentinel.txt") << "keep me";
   const std::string good = wwtest::simple_scene(4);
+  // a previous result in the output folder, which every refused run must leave as it is
+  REQUIRE(run_cli("simulate '" + write_scene(dir, good) + "' -o '" + out + "' -q").code == 0);
+  auto contents = [&] {
+    std::map<std::string, std::string> files;
+    for (const auto& e : fs::directory_iterator(out)) files[e.path().filename().string()] = wwtest::read_file(e.path());
+    return files;
+  };
+  const auto previous = contents();
 
   struct Case {
     const char* what;
@@ -191,12 +198,9 @@ TEST_CASE("cli: bad input exits 2 with one located line per problem and leaves o
     for (std::size_t i = 0; i + 1 < ls.size(); ++i) CHECK(is_problem_line(ls[i]));
     CHECK(ls.back().find("nothing was written") != std::string::npos);
     // the output folder is as it was, and no temporary folder is left behind
-    std::vector<std::string> entries;
-    for (const auto& e : fs::directory_iterator(out)) entries.push_back(e.path().filename().string());
-    CHECK(entries == std::vector<std::string>{"sentinel.txt"});
-    CHECK(wwtest::read_file(out + "/sentinel.txt") == "keep me");
+    CHECK(contents() == previous);
     for (const auto& e : fs::directory_iterator(dir))
-      CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
+      CHECK(e.path().filename().string().find(".wirewave-") == std::string::npos);
   }
   // all problems at once, not just the first
   auto many =
@@ -205,14 +209,15 @@ TEST_CASE("cli: bad input exits 2 with one located line per problem and leaves o
   CHECK(lines(many.err).size() == 4);
 }
 
-TEST_CASE("cli: a successful run replaces the output folder as a whole") {
+TEST_CASE("cli: a successful run replaces its earlier output folder as a whole") {
   const std::string dir = wwtest::temp_dir("replace");
-  fs::create_directories(dir + "/out");
-  std::ofstream(dir + "/out/stale.txt") << "old";
-  auto r = run_cli("simulate '" + wwtest::scene_path("en50318_2002_250.toml") + "' -o '" + dir + "/out' --quiet");
+  const std::string scene = wwtest::scene_path("en50318_2002_250.toml");
+  REQUIRE(run_cli("simulate '" + scene + "' -o '" + dir + "/out' --frames --quiet").code == 0);
+  REQUIRE(fs::exists(dir + "/out/frames.bin"));
+  auto r = run_cli("simulate '" + scene + "' -o '" + dir + "/out' --quiet");
   REQUIRE(r.code == 0);
   CHECK(r.out.empty());  // --quiet
-  CHECK_FALSE(fs::exists(dir + "/out/stale.txt"));
+  CHECK_FALSE(fs::exists(dir + "/out/frames.bin"));  // a file of the earlier run only
   CHECK(fs::exists(dir + "/out/metrics.json"));
 }
 

@@ -66,6 +66,7 @@ add_library(wirewave_lib
   src/model/sine_points.cpp
   src/model/string_modal.cpp
   src/model/model.cpp
+  src/model/run_cost.cpp
   src/model/wave.cpp
   src/solve/integrator.cpp
   src/solve/simulate.cpp
@@ -138,6 +139,7 @@ add_executable(wirewave_tests
   tests/cli/test_browser.cpp
   tests/cli/test_sweep.cpp
   tests/cli/test_output_folder.cpp
+  tests/cli/test_refusals.cpp
   tests/render/test_render.cpp
 )
 target_include_directories(wirewave_tests PRIVATE src)

@@ -5,6 +5,7 @@
 
 #include "wirewave/integrator.h"
 #include "wirewave/pantograph.h"
+#include "wirewave/run_cost.h"
 #include "wirewave/scene.h"
 #include "wirewave/statics.h"
 #include "wirewave/wave.h"
@@ -28,6 +29,7 @@ struct Model {
   int record_every = 1;              ///< steps between recorded samples (sample interval <= 1 ms)
   double stability_limit_s = 0.0;    ///< central-difference limit 2/omega_max of the stiffest chain [s]
   std::vector<int> window_supports;  ///< support stations inside the evaluation window
+  std::vector<std::string> warnings;  ///< what the user should know before trusting the run
 
   /// Sample interval of the recording [s].
   double sample_interval_s() const { return time_step_s * record_every; }
@@ -44,7 +46,12 @@ inline constexpr double kStringDefaultStep_s = 5.0e-4;
 /// Default time step of the fe model [s].
 inline constexpr double kFeDefaultStep_s = 5.0e-4;
 
-/// Build and check a Model (throws SceneError for a step that is unstable or too coarse).
-Model build_model(const SceneDesc& scene);
+/// Build and check a Model (throws SceneError for a run beyond `budget` or that cannot be
+/// meaningful, checked before anything is built, and for a step that is unstable or too coarse).
+Model build_model(const SceneDesc& scene, const RunBudget& budget = {});
+
+/// Fewest time steps per period of a pantograph head on the contact spring (2 pi sqrt(m1 / k)):
+/// below it the run is refused, below twice it there is a warning.
+inline constexpr double kMinStepsPerContactPeriod = 10.0;
 
 }  // namespace wirewave

@@ -12,7 +12,8 @@ namespace wirewave::cli {
 namespace {
 int check(const SceneArgs& args) {
   const SceneDesc scene = load(args);
-  const Model m = build_model(scene);
+  const Model m = build_model(scene, budget_of(args));
+  const RunCost cost = estimate_run_cost(scene);
   const WaveFacts& w = m.waves;
   const ElasticityStats e = elasticity_stats(*m.statics, scene.analysis.window_start_m, scene.analysis.window_end_m);
   std::printf("scene            %s (%s)\n", scene.name.c_str(), scene.source_path.c_str());
@@ -45,6 +46,12 @@ int check(const SceneArgs& args) {
   std::printf("model            %s, integrator %s\n", scene.run.model.c_str(), integrator_name(m.integrator).c_str());
   std::printf("time step        %.3e s (central-difference limit %.3e s), %ld steps, %.3f s simulated\n", m.time_step_s,
               m.stability_limit_s, m.steps, m.duration_s());
+  std::printf("estimate         up to %s of computing, %s of memory, %s of output (budget %s, %s, %s%s)\n",
+              cost_text(cost.cpu_s, false).c_str(), cost_text(cost.memory_bytes, true).c_str(),
+              cost_text(cost.output_bytes, true).c_str(), cost_text(RunBudget{}.cpu_s, false).c_str(),
+              cost_text(RunBudget{}.memory_bytes, true).c_str(), cost_text(RunBudget{}.output_bytes, true).c_str(),
+              args.no_budget ? "; lifted by --no-budget" : "");
+  for (const auto& warning : m.warnings) std::printf("warning          %s\n", warning.c_str());
   int chain_dofs = 0;
   for (const auto& p : m.pantographs) chain_dofs += p.n_masses;
   std::printf("unknowns         %d (%s %d, pantographs %d; static catenary %d on %zu stations)\n", m.dofs(),

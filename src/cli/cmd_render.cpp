@@ -54,7 +54,8 @@ int render(const RenderArgs& a) {
                         "the folder keeps no wire field at " + std::to_string(static_cast<int>(fps)) +
                             " fps (simulate it with --frames and the same render.fps, or drop --from)");
   } else {
-    model = build_model(scene);
+    model = build_model(scene, budget_of(a));
+    tell_before_run(a, model);
     Progress bar(a.quiet, "simulate");
     rec = simulate(model, [&](double f) { bar(f); }, frame_field_steps(model, fps));
   }

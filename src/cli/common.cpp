@@ -28,6 +28,24 @@ void add_scene_args(CLI::App* app, SceneArgs& args, bool scene_required) {
       ->take_all()
       ->allow_extra_args(false);
   app->add_flag("-q,--quiet", args.quiet, "no progress bar or summary on the terminal");
+  app->add_flag("--no-budget", args.no_budget,
+                "run even when the estimated cost is beyond the budget (1 h of computing, 8 GB of memory, 4 GB "
+                "of output)");
+}
+
+RunBudget budget_of(const SceneArgs& args) {
+  RunBudget b;
+  b.lifted = args.no_budget;
+  return b;
+}
+
+void tell_before_run(const SceneArgs& args, const Model& m) {
+  if (args.quiet) return;
+  for (const auto& w : m.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  const RunCost c = estimate_run_cost(m.scene);
+  if (c.cpu_s > 60)
+    std::fprintf(stderr, "note: this run may take up to %s (estimate for a slow core; %ld steps x %.0f unknowns)\n",
+                 cost_text(c.cpu_s, false).c_str(), m.steps, c.unknowns);
 }
 
 std::string scene_path_of(const SceneArgs& args) { return args.scene.empty() ? default_scene_path() : args.scene; }
@@ -40,7 +58,8 @@ SceneDesc load(const SceneArgs& args) {
 
 CompletedRun run_scene(const SceneArgs& args, const std::string& label, bool frames) {
   CompletedRun r{load(args), {}, {}, {}};
-  r.model = build_model(r.scene);
+  r.model = build_model(r.scene, budget_of(args));
+  tell_before_run(args, r.model);
   std::vector<long> steps = steps_at_positions(r.model, wire_shape_positions(r.model));
   if (frames) {
     const auto more = frame_field_steps(r.model, r.scene.render.fps);
@@ -58,7 +77,7 @@ CompletedRun run_scene(const SceneArgs& args, const std::string& label, bool fra
 
 CompletedRun reuse_run(const SceneArgs& args, const std::string& dir) {
   CompletedRun r{load(args), {}, {}, {}};
-  r.model = build_model(r.scene);
+  r.model = build_model(r.scene, budget_of(args));
   SimulationFiles files = read_simulation_files(dir, r.model);
   r.rec = std::move(files.rec);
   r.filtered = std::move(files.filtered);

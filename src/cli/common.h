@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "wirewave/metrics.h"
+#include "wirewave/model.h"
+#include "wirewave/run_cost.h"
 #include "wirewave/scene.h"
 
 namespace wirewave::cli {
@@ -16,7 +18,14 @@ struct SceneArgs {
   std::string scene;
   std::vector<std::string> sets;
   bool quiet = false;
+  bool no_budget = false;  ///< --no-budget: run whatever the estimated cost (wirewave/run_cost.h)
 };
+
+/// The run budget the command line asks for (the defaults, or lifted by --no-budget).
+RunBudget budget_of(const SceneArgs& args);
+
+/// Print the model's warnings and, for a run estimated at over a minute, its estimate (stderr).
+void tell_before_run(const SceneArgs& args, const Model& model);
 
 /// Add SCENE (positional; optional when `default_scene` is not empty), --set and --quiet.
 void add_scene_args(CLI::App* app, SceneArgs& args, bool scene_required = true);

@@ -17,7 +17,13 @@ int Model::dofs() const {
   return n;
 }
 
-Model build_model(const SceneDesc& scene) {
+Model build_model(const SceneDesc& scene, const RunBudget& budget) {
+  // what the run will cost, before any mesh, factorisation or mode is built
+  {
+    std::vector<SceneProblem> cost;
+    check_run_cost(scene, budget, cost);
+    if (!cost.empty()) throw SceneError(cost);
+  }
   Model m;
   m.scene = scene;
   for (const auto& p : scene.pantographs) m.pantographs.push_back(build_pantograph(p));
@@ -72,6 +78,28 @@ Model build_model(const SceneDesc& scene) {
                             fmt(m.stability_limit_s) +
                             " s of the stiffest pantograph mode on the contact spring (use a smaller step, or "
                             "run.integrator = \"newmark\")"});
+
+  // the contact spring's period on the lightest head: a step too coarse to follow it turns the
+  // contact into a step artefact (spurious "contact loss"), whatever the integrator's stability
+  for (std::size_t i = 0; i < scene.pantographs.size(); ++i) {
+    const auto& p = scene.pantographs[i];
+    if (p.kind == "constant_force" || p.masses_kg.empty()) continue;
+    const double period_s = 2 * M_PI * std::sqrt(p.masses_kg[0] / scene.contact_stiffness_N_m);
+    const double per_period = period_s / m.time_step_s;
+    const std::string what = "the head of " + p.name + " (m1 = " + fmt(p.masses_kg[0]) + " kg) on the contact spring (" +
+                             fmt(scene.contact_stiffness_N_m) + " N/m) has a period of " + fmt(period_s) + " s, " +
+                             fmt(per_period) + " time steps of " + fmt(m.time_step_s) + " s";
+    if (per_period < kMinStepsPerContactPeriod)
+      problems.push_back({location_of(scene, "contact.stiffness_N_m"), "contact.stiffness_N_m",
+                          what + ": at least " + fmt(kMinStepsPerContactPeriod) +
+                              " are needed to follow the contact (a softer contact spring, or run.time_step_s <= " +
+                              fmt(period_s / kMinStepsPerContactPeriod) + " s)"});
+    else if (per_period < 2 * kMinStepsPerContactPeriod)
+      m.warnings.push_back("contact.stiffness_N_m: " + what + "; fewer than " +
+                           fmt(2 * kMinStepsPerContactPeriod) +
+                           " per period distort the contact force (run.time_step_s <= " +
+                           fmt(period_s / (2 * kMinStepsPerContactPeriod)) + " s would not)");
+  }
 
   // time stepping: positions are start + v t_k, t_k = k dt, never accumulated
   const double v = scene.run.speed_m_s();

@@ -330,9 +330,11 @@ TEST_CASE("cli: report --from reuses a matching simulate folder and refuses one 
 TEST_CASE("cli: report --compare-models runs every model and records the one that refuses the scene") {
   const std::string dir = wwtest::temp_dir("report_compare");
   // a coarse 10 ms step: the fe and stiffness models (Newmark) take it, the string model's
-  // central difference is refused (its stability limit is 7.6 ms here)
+  // central difference is refused (its stability limit is 7.6 ms here, set by the droppers); a
+  // softer contact spring (period 0.17 s, 17 steps) so the step can follow the contact at all
   auto r = run_cli("report '" + wwtest::scene_path("en50318_2002_250.toml") +
-                   "' --set run.time_step_s=0.01 --set run.end_m=320 --set analysis.window_end_m=300 "
+                   "' --set run.time_step_s=0.01 --set contact.stiffness_N_m=10000 --set run.end_m=320 "
+                   "--set analysis.window_end_m=300 "
                    "--compare-models --no-animation -o '" + dir + "/out' --quiet");
   REQUIRE(r.code == 0);
   const std::string html = wwtest::read_file(dir + "/out/index.html");

@@ -140,6 +140,7 @@ add_executable(wirewave_tests
   tests/cli/test_sweep.cpp
   tests/cli/test_output_folder.cpp
   tests/cli/test_refusals.cpp
+  tests/cli/test_fuzz.cpp
   tests/render/test_render.cpp
 )
 target_include_directories(wirewave_tests PRIVATE src)

@@ -47,6 +47,24 @@ std::string simple_scene(int spans, const std::string& extra) {
   return o.str();
 }
 
+bool is_problem_line(const std::string& l, bool bare_file) {
+  const auto err = l.find(": error: ");
+  if (err == std::string::npos) return false;
+  const std::string where = l.substr(0, err), rest = l.substr(err + 9);
+  const auto colon = rest.find(": ");
+  if (colon == std::string::npos || colon == 0 || rest.substr(0, colon).find(' ') != std::string::npos) return false;
+  // a command-line option or value: "--set", "--output", "--fps" ...
+  if (where.size() > 2 && where.compare(0, 2, "--") == 0 && where.find_first_of(": ") == std::string::npos) return true;
+  // FILE:LINE:COL with numeric LINE >= 1 and COL
+  const auto c2 = where.rfind(':'), c1 = c2 == std::string::npos || c2 == 0 ? std::string::npos : where.rfind(':', c2 - 1);
+  if (c1 == std::string::npos) return bare_file && !where.empty();
+  const std::string line = where.substr(c1 + 1, c2 - c1 - 1), col = where.substr(c2 + 1);
+  auto digits = [](const std::string& s) {
+    return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+  };
+  return digits(line) && digits(col) && line != "0" && c1 > 0;
+}
+
 std::string scene_path(const std::string& file) { return std::string(WIREWAVE_SOURCE_DIR) + "/scenes/" + file; }
 
 std::string temp_dir(const std::string& name) {

@@ -39,6 +39,11 @@ struct CliRun {
 /// empty, from that folder (and `env` is prefixed, e.g. "HOME=/x").
 CliRun run_cli(const std::string& args, const std::string& cwd = "", const std::string& env = "");
 
+/// Whether `line` is one problem line of the error contract: "FILE:LINE:COL: error: KEY: message"
+/// (LINE >= 1), or a command-line value's "--set: error: KEY: ..." / "--output: error: ...";
+/// with `bare_file` also "FILE: error: KEY: ..." without a position.
+bool is_problem_line(const std::string& line, bool bare_file = false);
+
 /// A fresh, empty temporary folder under the build tree.
 std::string temp_dir(const std::string& name);
 

@@ -21,23 +21,7 @@ std::vector<std::string> lines(const std::string& text) {
   for (std::string l; std::getline(ss, l);) out.push_back(l);
   return out;
 }
-// "FILE:LINE:COL: error: KEY: message" or "--set: error: KEY: message"
-bool is_problem_line(const std::string& l) {
-  const auto err = l.find(": error: ");
-  if (err == std::string::npos) return false;
-  const std::string where = l.substr(0, err), rest = l.substr(err + 9);
-  const auto colon = rest.find(": ");
-  if (colon == std::string::npos || colon == 0 || rest.substr(0, colon).find(' ') != std::string::npos) return false;
-  if (where == "--set") return true;
-  // FILE:LINE:COL with numeric LINE and COL (or a bare FILE for file-level problems)
-  const auto c2 = where.rfind(':'), c1 = c2 == std::string::npos ? c2 : where.rfind(':', c2 - 1);
-  if (c1 == std::string::npos) return !where.empty();
-  const std::string line = where.substr(c1 + 1, c2 - c1 - 1), col = where.substr(c2 + 1);
-  auto digits = [](const std::string& s) {
-    return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
-  };
-  return digits(line) && digits(col);
-}
+bool is_problem_line(const std::string& l) { return wwtest::is_problem_line(l, true); }
 
 std::string write_scene(const std::string& dir, const std::string& text) {
   const std::string p = dir + "/scene.toml";

@@ -261,12 +261,17 @@ void write_dir_atomically(const std::string& dir, const std::function<void(const
       check_existing(target, option);  // it may have changed while this run was computing
       Entry e;
       had = lstat_entry(target, e);
-      if (had) fs::rename(target, old);
       std::error_code ec;
+      if (had) fs::rename(target, old, ec);
+      if (ec)
+        throw RunError("cannot replace " + shown(target) + " (" + ec.message() +
+                       "; a mount point or a folder in use?): it is left as it was");
       fs::rename(tmp, target, ec);
       if (ec) {
-        if (had) fs::rename(old, target);
-        throw fs::filesystem_error("cannot move the new folder into place", tmp, target, ec);
+        std::error_code back;
+        if (had) fs::rename(old, target, back);
+        throw RunError("cannot move the new folder into " + shown(target) + " (" + ec.message() + "): " +
+                       (back ? "the previous one is kept as " + shown(old) : std::string("it is left as it was")));
       }
     }
     if (had) fs::remove_all(old);

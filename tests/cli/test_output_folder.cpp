@@ -226,6 +226,22 @@ TEST_CASE("output folder: a folder that changes while a run computes is not repl
   CHECK(wwtest::read_file(p + "/out2/a.txt") == "a");
 }
 
+TEST_CASE("output folder: a target that cannot be renamed (a mount point) fails cleanly", "[output]") {
+  const std::string p = make_project("out-mount");
+  fs::create_directories(p + "/mnt");
+  // a private mount namespace, so nothing outlives the test; skipped where mounting is not allowed
+  if (std::system(("unshare -m sh -c 'mount -t tmpfs none \"" + p + "/mnt\"' 2>/dev/null").c_str()) != 0) {
+    WARN("cannot mount a tmpfs here (needs root and unshare): skipped");
+    return;
+  }
+  const std::string cmd = "unshare -m sh -c 'mount -t tmpfs none \"" + p + "/mnt\" && cd \"" + p + "\" && \"" +
+                          WIREWAVE_EXE + "\" simulate my.toml -o mnt -q 2>err.txt; echo $? > rc.txt'";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  CHECK(wwtest::read_file(p + "/rc.txt") == "1\n");
+  CHECK(wwtest::read_file(p + "/err.txt").find("a mount point or a folder in use?") != std::string::npos);
+  CHECK(leftovers(p).empty());
+}
+
 TEST_CASE("output folder: six concurrent writers to one folder end in one whole result", "[output]") {
   const std::string p = make_project("out-concurrent");
   for (int round = 0; round < 5; ++round) {

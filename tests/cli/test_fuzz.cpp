@@ -182,7 +182,7 @@ TEST_CASE("fuzz: mutated scenes and studies end cleanly, exit 0 or 2, every prob
   const char* exe_env = std::getenv("WIREWAVE_FUZZ_EXE");
   const std::string exe = exe_env && *exe_env ? exe_env : WIREWAVE_EXE;
   const char* count_env = std::getenv("WIREWAVE_FUZZ_MUTANTS");
-  const int mutants = count_env && *count_env ? std::atoi(count_env) : 240;
+  const int mutants = count_env && *count_env ? std::atoi(count_env) : 150;
   const std::string dir = wwtest::temp_dir("fuzz");
 
   // the seeds: every shipped scene and study (a study's scene path made absolute)

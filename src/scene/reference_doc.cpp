@@ -17,7 +17,16 @@ std::string scene_reference_markdown() {
        "overridden on the command line: `--set KEY=VALUE` (VALUE in TOML syntax).\n\n"
        "Shipped scenes carry a `[provenance]` table: `\"dotted.key\" = \"[P|S|A] source\"` "
        "([P] peer-reviewed, [S] secondary source, [A] our assumption); `pantograph.KEY` applies to "
-       "every pantograph, `pantograph[i].KEY` to one.\n";
+       "every pantograph, `pantograph[i].KEY` to one.\n\n"
+       "Limits, checked before anything else is read (exit 2): a scene file has at most "
+    << spec::kMaxSceneBytes << " bytes (4 MiB; real scenes have a few KB) and nests at most " << spec::kMaxNesting
+    << " deep (table-header parts, dotted-key parts, arrays and inline tables, each counted once along a path; a "
+       "scene needs 5). A key name is one word: a quoted name with a dot or a bracket (`\"run.speed_kmh\" = 300.0`) "
+       "is refused, since it would pose as another key's path; `[provenance]` is the exception, where quoted dotted "
+       "names are the usual form. Numbers are finite (`nan` and `inf` are refused); names have at most "
+    << spec::kMaxNameBytes << " bytes, free text (`description`, provenance sources) at most " << spec::kMaxTextBytes
+    << "; a scene has at most " << spec::kMaxPantographs << " pantographs. At most " << spec::kMaxProblems
+    << " problems are listed, then how many more there are.\n";
   std::string section = "-";
   for (const auto& k : spec::keys()) {
     std::string sec = k.key.find('.') == std::string::npos ? "" : k.key.substr(0, k.key.rfind('.'));

@@ -82,6 +82,10 @@ struct Key {
     k.array_max_size = n;
     return *this;
   }
+  Key& max_bytes(std::size_t n) {
+    k.max_bytes = n;
+    return *this;
+  }
   Key& gated(std::string key, std::vector<std::string> values, bool required) {
     gate(k, std::move(key), std::move(values), required);
     return *this;
@@ -124,8 +128,11 @@ std::vector<KeySpec> build_table() {
                   .range(1, 1)
                   .def(num(1)));
   t.push_back(Key(make("name", T::String, "", "Scene name shown in outputs and reports.", set_text(FIELD(s.name))))
+                  .max_bytes(kMaxNameBytes)
                   .note("the file name without extension"));
-  t.push_back(Key(make("description", T::String, "", "Free text.", set_text(FIELD(s.description)))).def(str("")));
+  t.push_back(Key(make("description", T::String, "", "Free text.", set_text(FIELD(s.description))))
+                  .max_bytes(kMaxTextBytes)
+                  .def(str("")));
 
   // catenary geometry
   t.push_back(Key(make("catenary.kind", T::String, "", "Catenary type.", set_text(FIELD(s.catenary.kind))))
@@ -215,6 +222,7 @@ std::vector<KeySpec> build_table() {
                        set_array(FIELD(s.catenary.droppers.positions_m))))
                   .range(0.0, kInf, true)
                   .min_size(1)
+                  .max_size(1000)
                   .gated("catenary.kind", wired, true));
   t.push_back(Key(make("catenary.droppers.clamp_width_m", T::Float, "m",
                        "string_modal: each dropper force spread over this length (the paper's l_T; 0: a point).",
@@ -278,10 +286,10 @@ std::vector<KeySpec> build_table() {
   // pantographs
   auto pan = [](SceneDesc& s, int i) -> PantographDesc& { return s.pantographs.at(static_cast<std::size_t>(i)); };
   const std::vector<std::string> lumped = {"lumped"};
-  t.push_back(
-      Key(make("pantograph[].name", T::String, "", "Pantograph name.", [pan](SceneDesc& s, int i, const Value& v) {
-        pan(s, i).name = v.text;
-      })).note("\"leading\" for the first, \"p<i>\" for the others"));
+  t.push_back(Key(make("pantograph[].name", T::String, "", "Pantograph name.",
+                       [pan](SceneDesc& s, int i, const Value& v) { pan(s, i).name = v.text; }))
+                  .max_bytes(kMaxNameBytes)
+                  .note("\"leading\" for the first, \"p<i>\" for the others"));
   t.push_back(
       Key(make("pantograph[].kind", T::String, "", "Lumped-mass chain, or a constant force (the paper's section 2.2).",
                [pan](SceneDesc& s, int i, const Value& v) { pan(s, i).kind = v.text; }))
@@ -351,9 +359,13 @@ std::vector<KeySpec> build_table() {
           .choose({"central_difference", "newmark"})
           .note("the model's default (stiffness and string_modal: central_difference, the only one string_modal takes; "
                 "fe: newmark, the only one it takes)"));
-  t.push_back(Key(make("run.speed_kmh", T::Float, "km/h", "Train speed.", set_double(FIELD(s.run.speed_kmh))))
-                  .range(0.0, 1000.0, true)
-                  .def(num(250.0)));
+  // at least 1 km/h, already a quasi-static run: the steps, length / v / dt, grow without bound as v
+  // goes to 0 (1e-300 km/h overflowed the step count)
+  t.push_back(
+      Key(make("run.speed_kmh", T::Float, "km/h", "Train speed; the least, 1 km/h, is already a quasi-static run.",
+               set_double(FIELD(s.run.speed_kmh))))
+          .range(1.0, 1000.0)
+          .def(num(250.0)));
   t.push_back(
       Key(make("run.start_m", T::Float, "m", "Leading-pantograph position at t = 0.", set_double(FIELD(s.run.start_m))))
           .range(0.0, kInf)
@@ -458,7 +470,19 @@ std::string normalize(const std::string& key, int* index) {
   return "pantograph[]" + key.substr(close + 1);
 }
 
+// the longest known key: a name much longer than it is close to none, and is not compared
+std::size_t longest_key() {
+  static const std::size_t n = [] {
+    std::size_t m = 0;
+    for (const auto& k : keys()) m = std::max(m, k.key.size());
+    return m;
+  }();
+  return n;
+}
+
 std::string closest_key(const std::string& normalized_key) {
+  // the edit distance costs length x length: no hint for a name over twice the longest key
+  if (normalized_key.size() > 2 * longest_key()) return std::string();
   std::string best;
   std::size_t best_d = static_cast<std::size_t>(-1);
   // compare the last component too, so a misspelt leaf in the right table is found
@@ -478,6 +502,7 @@ std::string closest_key(const std::string& normalized_key) {
 }
 
 std::string closest_section(const std::string& normalized_table) {
+  if (normalized_table.size() > 2 * longest_key()) return std::string();
   std::string best;
   std::size_t best_d = static_cast<std::size_t>(-1);
   for (const auto& k : keys()) {
@@ -496,7 +521,8 @@ std::string closest_section(const std::string& normalized_table) {
 std::string describe_allowed(const KeySpec& k) {
   std::ostringstream o;
   if (k.type == ValueType::String) {
-    if (k.choices.empty()) return "any string";
+    if (k.choices.empty())
+      return k.max_bytes ? "a string of at most " + std::to_string(k.max_bytes) + " bytes" : "any string";
     o << "one of ";
     for (std::size_t i = 0; i < k.choices.size(); ++i) o << (i ? ", " : "") << '"' << k.choices[i] << '"';
     return o.str();
@@ -547,6 +573,43 @@ std::string value_text(const KeySpec& k, const Value& v) {
     }
   }
   return "";
+}
+
+std::string echo(std::string_view text, std::size_t max_chars) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  std::size_t shown = 0, i = 0;
+  while (i < text.size() && shown < max_chars) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    // the length of a well-formed UTF-8 sequence starting here, 0 if it is not one
+    std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    if (c == 0xc0 || c == 0xc1 || c >= 0xf5 || i + len > text.size()) len = 0;  // overlong or out of range
+    for (std::size_t j = 1; j < len; ++j)
+      if ((static_cast<unsigned char>(text[i + j]) & 0xc0) != 0x80) len = 0;
+    // control characters, C1 controls (U+0080-U+009F, CSI among them) and stray bytes, escaped
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (len == 1 && (c < 0x20 || c == 0x7f)) {
+      out += std::string("\\x") + hex[c >> 4] + hex[c & 0xf];
+    } else if (len == 2 && c == 0xc2 && static_cast<unsigned char>(text[i + 1]) < 0xa0) {
+      const auto d = static_cast<unsigned char>(text[i + 1]);
+      out += std::string("\\u00") + hex[d >> 4] + hex[d & 0xf];
+    } else if (len == 0) {
+      out += std::string("\\x") + hex[c >> 4] + hex[c & 0xf];
+      len = 1;
+    } else {
+      out.append(text.substr(i, len));
+    }
+    i += len;
+    ++shown;
+  }
+  // a long text: its start, and how long it was
+  if (i < text.size()) out += "... (" + std::to_string(text.size()) + " bytes)";
+  return out;
 }
 
 }  // namespace wirewave::spec

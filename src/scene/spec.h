@@ -1,13 +1,43 @@
 #pragma once
 // The one spec table of scene keys: it validates, fills defaults and generates the reference doc.
+#include <cstddef>
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "wirewave/scene.h"
 
 namespace wirewave::spec {
+
+/// Largest scene file read, in bytes: 4 MiB, some 900 times the largest shipped scene (4.7 KB), so
+/// no real scene comes near it, and whatever the parser and the messages cost per byte stays bounded.
+constexpr std::size_t kMaxSceneBytes = std::size_t{4} << 20;
+
+/// Deepest nesting of a scene: table-header parts, dotted-key parts, arrays and inline tables, each
+/// counted once along a path. A real scene needs 5 (`[provenance]` and a three-part key, or
+/// `[[pantograph]]` and an array); 16 leaves room and keeps every recursion over the tree shallow.
+constexpr int kMaxNesting = 16;
+
+/// Longest name (scene, pantograph), in bytes: a title, not a document (the longest shipped: 59).
+constexpr std::size_t kMaxNameBytes = 256;
+
+/// Longest free text (description, provenance source), in bytes: a paragraph (the longest shipped: 137).
+constexpr std::size_t kMaxTextBytes = 4096;
+
+/// Most pantographs in a scene: a train raises 1 to 4; a scene of 250 000 empty [[pantograph]] tables
+/// (4 MB) took 20 s and 480 MB to refuse, key by key.
+constexpr std::size_t kMaxPantographs = 64;
+
+/// Most problems listed for one scene: a real scene has about 60 keys, so this many means a generated or
+/// hostile file, whose every line would otherwise print a message (the rest are counted in one last line).
+constexpr std::size_t kMaxProblems = 1000;
+
+/// Text from a scene or the command line made safe to echo in a one-line message: control characters
+/// (C0, DEL, C1) and bytes that are not UTF-8 are escaped visibly (\n, \t, \x1b, \u009b), and past
+/// max_chars characters the rest is cut, ending "... (N bytes)".
+std::string echo(std::string_view text, std::size_t max_chars = 60);
 
 /// The TOML value types a scene key can have.
 enum class ValueType { Float, Int, String, FloatArray };
@@ -36,6 +66,7 @@ struct KeySpec {
   bool required_when_gated = false;      ///< must be given when its gate applies
   std::size_t array_min_size = 0;        ///< FloatArray: minimum number of elements
   std::size_t array_max_size = 1000000;  ///< FloatArray: maximum number of elements
+  std::size_t max_bytes = 0;             ///< String keys without choices: longest value in bytes, 0: any
   std::string doc;                       ///< one line for the reference
   /// Store the value; index is the pantograph number for per-pantograph keys.
   std::function<void(SceneDesc&, int index, const Value&)> set;
@@ -50,10 +81,13 @@ const KeySpec* find(const std::string& normalized_key);
 /// "pantograph[3].masses_kg" -> "pantograph[].masses_kg"; other keys unchanged.
 std::string normalize(const std::string& key, int* index = nullptr);
 
-/// The known key closest to an unknown one, or "" if none is close.
+/// Length of the longest key of the table (per-pantograph keys in their "pantograph[]." form).
+std::size_t longest_key();
+
+/// The known key closest to an unknown one, or "" if none is close (none for a name over twice the longest).
 std::string closest_key(const std::string& normalized_key);
 
-/// The known table closest to an unknown one, or "" if none is close.
+/// The known table closest to an unknown one, or "" if none is close (none for a name over twice the longest key).
 std::string closest_section(const std::string& normalized_table);
 
 /// Human-readable range of a key, e.g. "> 0 N", "one of stiffness", "2 to 10 values".

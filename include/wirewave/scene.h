@@ -111,6 +111,9 @@ struct SceneDesc {
   std::map<std::string, std::string> provenance;
   /// Where each key given in the file or by --set came from (dotted key -> location).
   std::map<std::string, SourceLoc> locations;
+  /// Where each table of the file begins ("run", "catenary.droppers", "pantograph[1]" -> location), so
+  /// that a problem of a key left to its default points at the table that would hold it.
+  std::map<std::string, SourceLoc> table_locations;
   /// Keys whose value is the default (not given in the file or by --set).
   std::vector<std::string> defaulted_keys;
   /// Every key's value as TOML text, as read or defaulted (for reports), dotted key -> text.

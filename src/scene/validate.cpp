@@ -1,6 +1,8 @@
 // Cross-checks between keys (scene-format.md) and the derived defaults of the run and window.
 #include "validate.h"
 
+#include "spec.h"
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -11,7 +13,13 @@ namespace wirewave {
 SourceLoc location_of(const SceneDesc& scene, const std::string& key) {
   auto it = scene.locations.find(key);
   if (it != scene.locations.end()) return it->second;
-  return {scene.source_path, 0, 0};
+  // a key left to its default: the innermost of its tables the file has, else the file's first line
+  for (std::string table = key; table.find('.') != std::string::npos;) {
+    table.resize(table.rfind('.'));
+    auto t = scene.table_locations.find(table);
+    if (t != scene.table_locations.end()) return t->second;
+  }
+  return {scene.source_path, 1, 1};
 }
 
 namespace {
@@ -23,25 +31,30 @@ std::string fmt(double x) {
 }  // namespace
 
 void cross_check(SceneDesc& s, std::vector<SceneProblem>& problems) {
-  auto problem = [&](const std::string& key, const std::string& msg) {
-    problems.push_back({location_of(s, key), key, msg});
-  };
   auto given = [&](const std::string& key) { return s.locations.count(key) > 0; };
+  // a defaulted key is located at its table (or line 1), and says it holds the default
+  auto problem = [&](const std::string& key, const std::string& msg) {
+    problems.push_back({location_of(s, key), key, given(key) ? msg : msg + " (not in the file: the default)"});
+  };
   const CatenaryDesc& c = s.catenary;
   const double L = c.span_length_m, line = c.line_length_m();
 
-  // droppers: inside the span, strictly increasing
+  // droppers: inside the span, strictly increasing; one problem of each kind, naming the first
   if (c.kind != "single_wire") {
     const auto& p = c.droppers.positions_m;
+    std::size_t outside = 0, unsorted = 0, first_outside = 0, first_unsorted = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p[i] >= L)
-        problem("catenary.droppers.positions_m",
-                "dropper at " + fmt(p[i]) +
-                    " m is not inside the span (each must be > 0 and < span_length_m = " + fmt(L) + ")");
-      if (i > 0 && p[i] <= p[i - 1])
-        problem("catenary.droppers.positions_m",
-                "positions must be strictly increasing (" + fmt(p[i - 1]) + " is followed by " + fmt(p[i]) + ")");
+      if (p[i] >= L && outside++ == 0) first_outside = i;
+      if (i > 0 && p[i] <= p[i - 1] && unsorted++ == 0) first_unsorted = i;
     }
+    auto more = [](std::size_t n) { return n > 1 ? " and " + std::to_string(n - 1) + " more" : std::string(); };
+    if (outside)
+      problem("catenary.droppers.positions_m",
+              "dropper at " + fmt(p[first_outside]) + " m" + (outside > 1 ? more(outside) + " are" : " is") +
+                  " not inside the span (each must be > 0 and < span_length_m = " + fmt(L) + ")");
+    if (unsorted)
+      problem("catenary.droppers.positions_m", "positions must be strictly increasing (" + fmt(p[first_unsorted - 1]) +
+                                                   " is followed by " + fmt(p[first_unsorted]) + more(unsorted) + ")");
   }
 
   // stitch wire: shorter than a span, carries at least one dropper, ends away from droppers
@@ -81,7 +94,8 @@ void cross_check(SceneDesc& s, std::vector<SceneProblem>& problems) {
     }
     if (i == 0 && p.offset_m != 0.0)
       problem(pre + ".offset_m", "the first pantograph is the leading one (offset_m must be 0)");
-    if (!names.insert(p.name).second) problem(pre + ".name", "\"" + p.name + "\" is used twice (names must be unique)");
+    if (!names.insert(p.name).second)
+      problem(pre + ".name", "\"" + spec::echo(p.name) + "\" is used twice (names must be unique)");
     max_offset = std::max(max_offset, p.offset_m);
   }
 

@@ -3,9 +3,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
+#include <string_view>
+#include <vector>
 
 #include "spec.h"
 #include "validate.h"
@@ -20,7 +25,10 @@ std::string SourceLoc::str() const {
   return o.str();
 }
 
-std::string SceneProblem::str() const { return loc.str() + ": error: " + key + ": " + message; }
+// one line whatever the parts hold: control characters escaped, nothing cut
+std::string SceneProblem::str() const {
+  return spec::echo(loc.str() + ": error: " + key + ": " + message, std::string::npos);
+}
 
 namespace {
 std::string join_problems(const std::vector<SceneProblem>& p) {
@@ -66,6 +74,202 @@ const char* type_name(const toml::node& n) {
   }
 }
 
+// the 1-based column of byte `at` of its line, counted in characters (as the TOML parser counts)
+int column_of(std::string_view text, std::size_t line_start, std::size_t at) {
+  int col = 1;
+  for (std::size_t i = line_start; i < at && i < text.size(); ++i)
+    if ((static_cast<unsigned char>(text[i]) & 0xc0) != 0x80) ++col;
+  return col;
+}
+
+// the first place where a text nests deeper than spec::kMaxNesting, by one linear pass that knows
+// TOML's strings, comments, table headers, dotted keys, arrays and inline tables; it runs before the
+// parser, which recurses on nesting (and builds table headers and dotted keys without a limit), so
+// it must count at least as deep as the parser would build, never less, on any text the parser
+// accepts up to that point
+class NestingScan {
+ public:
+  explicit NestingScan(std::string_view text) : t_(text) {}
+
+  // true when the text nests too deep; line() and column() say where the limit is crossed
+  bool too_deep();
+  int line() const { return crossed_line_; }
+  int column() const { return crossed_column_; }
+
+ private:
+  std::string_view t_;
+  std::size_t i_ = 0, line_start_ = 0;
+  int line_ = 1, crossed_line_ = 0, crossed_column_ = 0;
+
+  char at(std::size_t k) const { return k < t_.size() ? t_[k] : '\0'; }
+  static bool bare(char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+  }
+  void step() {
+    if (t_[i_] == '\n') {
+      ++line_;
+      line_start_ = i_ + 1;
+    }
+    ++i_;
+  }
+  void skip_blank() {
+    while (at(i_) == ' ' || at(i_) == '\t') ++i_;
+  }
+  void skip_comment() {
+    while (i_ < t_.size() && t_[i_] != '\n') ++i_;
+  }
+  void reach(int depth) {
+    if (depth <= spec::kMaxNesting || crossed_line_ > 0) return;
+    crossed_line_ = line_;
+    crossed_column_ = column_of(t_, line_start_, i_);
+  }
+  void skip_string();
+  int key(int depth);
+};
+
+// past a string at i_: basic or literal, one line or three quotes
+void NestingScan::skip_string() {
+  const char q = t_[i_];
+  const bool escapes = q == '"';
+  if (at(i_ + 1) != q || at(i_ + 2) != q) {
+    // one line: an unterminated string ends at the line's end (the parser stops there)
+    ++i_;
+    while (i_ < t_.size() && t_[i_] != '\n') {
+      const char c = t_[i_++];
+      if (c == '\\' && escapes && at(i_) != '\n') ++i_;
+      if (c == q) return;
+    }
+    return;
+  }
+  // three quotes: up to the closing three, which may be followed by one or two more quotes
+  i_ += 3;
+  while (i_ < t_.size()) {
+    if (t_[i_] == '\\' && escapes) {
+      ++i_;
+      if (i_ < t_.size()) step();
+      continue;
+    }
+    if (t_[i_] == q && at(i_ + 1) == q && at(i_ + 2) == q) {
+      i_ += 3;
+      for (int extra = 0; extra < 2 && at(i_) == q; ++extra) ++i_;
+      return;
+    }
+    step();
+  }
+}
+
+// past a (dotted) key at i_, whose first part sits at `depth` + 1; returns the number of parts
+int NestingScan::key(int depth) {
+  int parts = 0;
+  for (;;) {
+    skip_blank();
+    const char c = at(i_);
+    if (c == '"' || c == '\'') {
+      reach(depth + ++parts);
+      skip_string();
+    } else if (bare(c)) {
+      reach(depth + ++parts);
+      while (bare(at(i_))) ++i_;
+    } else {
+      break;
+    }
+    skip_blank();
+    if (at(i_) != '.') break;
+    ++i_;
+  }
+  return parts;
+}
+
+bool NestingScan::too_deep() {
+  // each open array or inline table, with the depth it sits at
+  struct Open {
+    char kind;
+    int depth;
+  };
+  std::vector<Open> open;
+  int table_depth = 0;  // parts of the last table header
+  int here = 0;         // depth of the key whose value is being read
+  bool line_start = true;
+  while (i_ < t_.size() && crossed_line_ == 0) {
+    const char c = t_[i_];
+    // a line outside any array: blank, a comment, a table header or a key
+    if (line_start && open.empty()) {
+      if (c == ' ' || c == '\t' || c == '\r' || c == '\n') {
+        step();
+        continue;
+      }
+      line_start = false;
+      if (c == '#') {
+        skip_comment();
+      } else if (c == '[') {
+        // [a.b.c] nests as deep as its parts; [[a.b]] one more, for its array
+        const int base = at(i_ + 1) == '[' ? 1 : 0;
+        i_ += static_cast<std::size_t>(1 + base);
+        table_depth = base + key(base);
+      } else {
+        here = table_depth + key(table_depth);
+        skip_blank();
+        if (at(i_) == '=') ++i_;
+      }
+      continue;
+    }
+    // inside a value: strings and comments skipped, brackets counted, keys of inline tables
+    switch (c) {
+      case '"':
+      case '\'':
+        skip_string();
+        break;
+      case '#':
+        skip_comment();
+        break;
+      case '\n':
+        step();
+        line_start = open.empty();
+        break;
+      case '[':
+      case '{':
+        reach(here + 1);
+        ++i_;
+        open.push_back({c, here + 1});
+        here = open.back().depth;
+        if (c == '{') {
+          here = open.back().depth + key(open.back().depth);
+          skip_blank();
+          if (at(i_) == '=') ++i_;
+        }
+        break;
+      case ',':
+        ++i_;
+        if (!open.empty()) {
+          here = open.back().depth;
+          if (open.back().kind == '{') {
+            here = open.back().depth + key(open.back().depth);
+            skip_blank();
+            if (at(i_) == '=') ++i_;
+          }
+        }
+        break;
+      case ']':
+      case '}':
+        ++i_;
+        if (!open.empty()) open.pop_back();
+        break;
+      default:
+        ++i_;
+    }
+  }
+  return crossed_line_ > 0;
+}
+
+// what a nesting problem says
+std::string too_deep_message() {
+  return "nested deeper than " + std::to_string(spec::kMaxNesting) + " (at most " + std::to_string(spec::kMaxNesting) +
+         " levels of table-header parts, dotted-key parts, arrays and inline tables; a scene needs 5)";
+}
+
+// the size of a stream whose end was not read
+constexpr std::uintmax_t kUnknownSize = UINTMAX_MAX;
+
 // one key given in the file or by --set
 struct Given {
   std::string key;  // as written, with the pantograph index
@@ -76,12 +280,16 @@ struct Given {
 // all the state of one load
 class Loader {
  public:
-  Loader(std::string file) : file_(std::move(file)) {}
+  // total_bytes: the file's size when the text holds only its start (0: the text is all of it;
+  // kUnknownSize: a stream longer than the text)
+  explicit Loader(std::string file, std::uintmax_t total_bytes = 0)
+      : file_(std::move(file)), total_bytes_(total_bytes) {}
 
   SceneDesc run(const std::string& text, const std::vector<Override>& overrides);
 
  private:
   std::string file_;
+  std::uintmax_t total_bytes_;
   std::set<std::string> overridden_;  // keys set by --set
   std::vector<SceneProblem> problems_;
   std::vector<Given> given_;
@@ -89,21 +297,36 @@ class Loader {
   SceneDesc desc_;
   toml::table root_;
 
+  // a node without a source position was put there by --set
   SourceLoc loc_of(const std::string& key, const toml::source_region& src) const {
-    if (overridden_.count(key)) return {"--set", 0, 0};
+    if (overridden_.count(key) || src.begin.line == 0) return {"--set", 0, 0};
     return {file_, static_cast<int>(src.begin.line), static_cast<int>(src.begin.column)};
   }
-  void problem(SourceLoc loc, const std::string& key, const std::string& msg) {
-    problems_.push_back({std::move(loc), key, msg});
-  }
+  std::size_t dropped_ = 0;  // problems past spec::kMaxProblems, counted only
+  std::size_t hints_ = 0;    // "did you mean" searches made
 
+  // every problem's key and message are one bounded line, whatever the scene holds
+  void problem(SourceLoc loc, const std::string& key, const std::string& msg) {
+    if (problems_.size() >= spec::kMaxProblems) {
+      ++dropped_;
+      return;
+    }
+    problems_.push_back({std::move(loc), spec::echo(key, 120), spec::echo(msg, std::string::npos)});
+  }
+  // the known key closest to an unknown one, searched for the first few hundred only
+  std::string hint_for(const std::string& normalized_key) {
+    return ++hints_ > 200 ? std::string() : spec::closest_key(normalized_key);
+  }
+  [[noreturn]] void fail();
+
+  bool within_limits(const std::string& text);
   void apply_override(const Override& o);
   void walk(const toml::table& t, const std::string& prefix);
+  bool plain_name(const std::string& prefix, std::string_view name, const toml::node& node);
   void leaf(const std::string& key, const toml::node& node);
-  void provenance(const toml::table& t, const std::string& prefix);
+  void provenance(const toml::table& top);
   bool convert(const KeySpec& k, const std::string& key, const toml::node& node, SourceLoc loc, Value& out);
   bool gate_applies(const KeySpec& k, int index) const;
-  SourceLoc nearest_table(const std::string& key) const;
   void fill_missing();
 };
 
@@ -114,11 +337,29 @@ void Loader::apply_override(const Override& o) {
     problem(here, o.key, o.error);
     return;
   }
+  // the value: one TOML value, nested no deeper than a file may be
+  const std::string text = "v = " + o.value;
+  if (NestingScan(text).too_deep()) {
+    problem(here, o.key, "the value is " + too_deep_message());
+    return;
+  }
   toml::table parsed;
   try {
-    parsed = toml::parse(std::string_view("v = " + o.value), std::string_view("--set"));
+    parsed = toml::parse(std::string_view(text), std::string_view("--set"));
   } catch (const toml::parse_error& e) {
-    problem(here, o.key, "cannot read '" + o.value + "' as a TOML value (" + std::string(e.description()) + ")");
+    problem(here, o.key,
+            "cannot read '" + spec::echo(o.value) + "' as a TOML value (" + std::string(e.description()) + ")");
+    return;
+  }
+  if (parsed.size() != 1 || !parsed.contains("v")) {
+    problem(here, o.key,
+            "cannot read '" + spec::echo(o.value) + "' as one TOML value (write e.g. 300.0 or [5.0, 55.0])");
+    return;
+  }
+  // the key path: no deeper than a file may nest
+  if (std::count(o.key.begin(), o.key.end(), '.') >= spec::kMaxNesting) {
+    problem(here, o.key,
+            "not a key path: more than " + std::to_string(spec::kMaxNesting) + " parts (write e.g. run.speed_kmh)");
     return;
   }
   // split "a.b[1].c" into segments
@@ -145,6 +386,10 @@ void Loader::apply_override(const Override& o) {
   }
   if (segs.empty()) {
     problem(here, o.key, "empty key (write KEY=VALUE)");
+    return;
+  }
+  if (segs.back().second != -1) {
+    problem(here, o.key, "not a key path: an index belongs to a table (write e.g. pantograph[1].offset_m)");
     return;
   }
   toml::table* t = &root_;
@@ -175,12 +420,38 @@ void Loader::apply_override(const Override& o) {
   overridden_.insert(o.key);
 }
 
+// a key name of the scene is one plain word: a dot or a bracket in a quoted name would say
+// another key's path ("run.speed_kmh" = 1 beside [run] speed_kmh = 2: which one?)
+bool Loader::plain_name(const std::string& prefix, std::string_view name, const toml::node& node) {
+  if (!name.empty() && name.find_first_of(".[]") == std::string_view::npos) return true;
+  const std::string shown = (prefix.empty() ? "" : prefix + ".") + "\"" + std::string(name) + "\"";
+  const SourceLoc loc = loc_of(shown, node.source());
+  if (name.empty()) {
+    problem(loc, shown, "an empty key name (write the key's name, see docs/scene-reference.md)");
+  } else if (name.find_first_of("[]") != std::string_view::npos) {
+    problem(loc, shown,
+            "a key name with [ or ] (write each pantograph as a [[pantograph]] table, in order; indices are for "
+            "--set and [provenance])");
+  } else {
+    // "a.b.c" = 1 in [t]: say the unquoted forms
+    const std::string dotted = std::string(name);
+    const std::size_t last = dotted.rfind('.');
+    const std::string table = (prefix.empty() ? "" : prefix + ".") + dotted.substr(0, last);
+    problem(loc, shown,
+            "a quoted key name with a dot is ambiguous (write it unquoted, " + spec::echo(dotted) + " = ..., or " +
+                spec::echo(dotted.substr(last + 1)) + " = ... in [" + spec::echo(table) + "])");
+  }
+  return false;
+}
+
 void Loader::walk(const toml::table& t, const std::string& prefix) {
   for (auto&& [k, node] : t) {
+    const bool in_provenance = prefix.empty() && k.str() == "provenance";
+    if (!in_provenance && !plain_name(prefix, k.str(), node)) continue;
     std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-    if (prefix.empty() && key == "provenance") {
+    if (in_provenance) {
       if (const auto* pt = node.as_table())
-        provenance(*pt, "");
+        provenance(*pt);
       else
         problem(loc_of(key, node.source()), key, "must be a table of KEY = \"[P|S|A] source\"");
       continue;
@@ -192,19 +463,33 @@ void Loader::walk(const toml::table& t, const std::string& prefix) {
                 "must be an array of tables, written [[pantograph]] (one per pantograph)");
         continue;
       }
-      desc_.pantographs.resize(a->size());
-      for (std::size_t i = 0; i < a->size(); ++i) walk(*(*a)[i].as_table(), "pantograph[" + std::to_string(i) + "]");
+      // a bounded train: the tables past the limit are refused as a whole, not key by key
+      const std::size_t n = std::min(a->size(), spec::kMaxPantographs);
+      if (a->size() > n)
+        problem(loc_of(key, (*a)[n].source()), key,
+                "the scene has " + std::to_string(a->size()) + " [[pantograph]] tables (at most " +
+                    std::to_string(spec::kMaxPantographs) + "; a train raises 1 to 4)");
+      desc_.pantographs.resize(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::string table = "pantograph[" + std::to_string(i) + "]";
+        const SourceLoc loc = loc_of(table, (*a)[i].source());
+        if (loc.line > 0) desc_.table_locations[table] = loc;
+        walk(*(*a)[i].as_table(), table);
+      }
       continue;
     }
-    if (const auto* sub = node.as_table()) {
+    // a table where a key's value belongs is that key's type problem
+    if (const auto* sub = node.as_table(); sub && !spec::find(spec::normalize(key))) {
       // a known section has at least one spec key below it
       std::string norm = spec::normalize(key) + ".";
       bool known = false;
       for (const auto& s : spec::keys()) known = known || s.key.compare(0, norm.size(), norm) == 0;
       if (known) {
+        const SourceLoc loc = loc_of(key, node.source());
+        if (loc.line > 0) desc_.table_locations[key] = loc;
         walk(*sub, key);
       } else {
-        const std::string section = spec::closest_section(spec::normalize(key));
+        const std::string section = ++hints_ > 200 ? std::string() : spec::closest_section(spec::normalize(key));
         problem(loc_of(key, node.source()), key,
                 "unknown table" + (section.empty() ? std::string() : " (did you mean " + section + "?)"));
       }
@@ -221,7 +506,7 @@ void Loader::leaf(const std::string& key, const toml::node& node) {
   SourceLoc loc = loc_of(key, node.source());
   seen_.insert(key);
   if (!k) {
-    std::string hint = spec::closest_key(norm);
+    std::string hint = hint_for(norm);
     if (!hint.empty() && index >= 0) hint = "pantograph[" + std::to_string(index) + "]" + hint.substr(12);
     problem(loc, key,
             "unknown key" +
@@ -239,16 +524,22 @@ void Loader::leaf(const std::string& key, const toml::node& node) {
 // type and range check of one value
 bool Loader::convert(const KeySpec& k, const std::string& key, const toml::node& node, SourceLoc loc, Value& out) {
   const std::string allowed = " (" + spec::describe_allowed(k) + ")";
+  // a number: an integer or a float, and finite (TOML reads nan and inf as floats)
+  enum class Num { ok, not_a_number, not_finite };
   auto number = [&](const toml::node& n, double& x) {
     if (auto i = n.as_integer()) {
       x = static_cast<double>(i->get());
-      return true;
+      return Num::ok;
     }
     if (auto f = n.as_floating_point()) {
       x = f->get();
-      return std::isfinite(x);
+      return std::isfinite(x) ? Num::ok : Num::not_finite;
     }
-    return false;
+    return Num::not_a_number;
+  };
+  auto not_finite = [&](double x) {
+    const std::string shown = std::isnan(x) ? "nan" : x > 0 ? "inf" : "-inf";
+    return shown + " is not a finite number (nan and inf are not allowed; " + spec::describe_allowed(k) + ")";
   };
   auto in_range = [&](double x) {
     bool lo = k.min_exclusive ? x > k.min : x >= k.min;
@@ -265,7 +556,11 @@ bool Loader::convert(const KeySpec& k, const std::string& key, const toml::node&
       }
       out.text = s->get();
       if (!k.choices.empty() && std::find(k.choices.begin(), k.choices.end(), out.text) == k.choices.end()) {
-        problem(loc, key, "\"" + out.text + "\" is not allowed" + allowed);
+        problem(loc, key, "\"" + spec::echo(out.text) + "\" is not allowed" + allowed);
+        return false;
+      }
+      if (k.max_bytes && out.text.size() > k.max_bytes) {
+        problem(loc, key, "\"" + spec::echo(out.text) + "\" is too long" + allowed);
         return false;
       }
       return true;
@@ -285,7 +580,12 @@ bool Loader::convert(const KeySpec& k, const std::string& key, const toml::node&
       return true;
     }
     case ValueType::Float: {
-      if (!number(node, out.number)) {
+      const Num got = number(node, out.number);
+      if (got == Num::not_finite) {
+        problem(loc, key, not_finite(out.number));
+        return false;
+      }
+      if (got == Num::not_a_number) {
         problem(loc, key, std::string("expected a number, got ") + type_name(node) + allowed);
         return false;
       }
@@ -302,9 +602,19 @@ bool Loader::convert(const KeySpec& k, const std::string& key, const toml::node&
         problem(loc, key, std::string("expected an array of numbers, got ") + type_name(node) + allowed);
         return false;
       }
+      // the size first: one problem for the key, whatever its elements hold
+      if (a->size() < k.array_min_size || a->size() > k.array_max_size) {
+        problem(loc, key, "has " + std::to_string(a->size()) + " elements" + allowed);
+        return false;
+      }
       for (const auto& el : *a) {
         double x = 0;
-        if (!number(el, x)) {
+        const Num got = number(el, x);
+        if (got == Num::not_finite) {
+          problem(loc, key, "element " + not_finite(x));
+          return false;
+        }
+        if (got == Num::not_a_number) {
           problem(loc, key, std::string("every element must be a number, got ") + type_name(el) + allowed);
           return false;
         }
@@ -315,42 +625,73 @@ bool Loader::convert(const KeySpec& k, const std::string& key, const toml::node&
         }
         out.array.push_back(x);
       }
-      if (out.array.size() < k.array_min_size || out.array.size() > k.array_max_size) {
-        problem(loc, key, "has " + std::to_string(out.array.size()) + " elements" + allowed);
-        return false;
-      }
       return true;
     }
   }
   return false;
 }
 
-// [provenance]: "dotted.key" = "[P|S|A] source"
-void Loader::provenance(const toml::table& t, const std::string& prefix) {
-  for (auto&& [k, node] : t) {
-    std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-    if (const auto* sub = node.as_table()) {
-      provenance(*sub, key);
+// [provenance]: "dotted.key" = "[P|S|A] source", quoted or as nested tables; walked with a stack
+// of tables and one path string grown and cut in place, so the cost is linear in the text
+void Loader::provenance(const toml::table& top) {
+  struct Frame {
+    const toml::table* table;
+    toml::table::const_iterator next;
+    std::size_t path_size;  // the length of the table's own path
+  };
+  std::vector<Frame> stack{{&top, top.begin(), 0}};
+  std::string path;
+  std::map<std::string, SourceLoc> first;  // where each key's provenance was given
+  // no scene key is longer than this, so no longer path can name one (and none is copied)
+  const std::size_t longest = spec::longest_key() + 16;
+  while (!stack.empty()) {
+    Frame& f = stack.back();
+    if (f.next == f.table->end()) {
+      stack.pop_back();
       continue;
     }
-    std::string full = "provenance." + key;
-    SourceLoc loc = loc_of(full, node.source());
-    std::string norm = key;
+    const auto entry = f.next++;  // the iterator holds what it points at: kept while k and node are used
+    const auto& [k, node] = *entry;
+    path.resize(f.path_size);
+    path += (path.empty() ? "" : ".") + std::string(k.str());
+    const std::string full = "provenance." + std::string(path, 0, std::min(path.size(), longest));
+    const SourceLoc loc = loc_of(full, node.source());
+    if (path.size() > longest) {
+      problem(loc, full, "names no scene key (write \"dotted.key\" = \"[P|S|A] source\")");
+      continue;
+    }
+    if (const auto* sub = node.as_table()) {
+      stack.push_back({sub, sub->begin(), path.size()});
+      continue;
+    }
+    // a leaf: it names a scene key and carries a mark, once
+    std::string norm = path;
     if (norm.compare(0, 11, "pantograph.") == 0) norm = "pantograph[]." + norm.substr(11);
     norm = spec::normalize(norm);
     if (!spec::find(norm)) {
-      std::string hint = spec::closest_key(norm);
+      std::string hint = hint_for(norm);
       problem(loc, full, "names no scene key" + (hint.empty() ? std::string() : " (did you mean " + hint + "?)"));
       continue;
     }
     auto s = node.as_string();
-    std::string text = s ? s->get() : std::string();
+    const std::string text = s ? s->get() : std::string();
     if (!s || text.size() < 3 ||
         (text.rfind("[P]", 0) != 0 && text.rfind("[S]", 0) != 0 && text.rfind("[A]", 0) != 0)) {
       problem(loc, full, "must be a string starting with a provenance mark ([P], [S] or [A])");
       continue;
     }
-    desc_.provenance[key] = text;
+    if (text.size() > spec::kMaxTextBytes) {
+      problem(loc, full,
+              "\"" + spec::echo(text) + "\" is too long (a string of at most " + std::to_string(spec::kMaxTextBytes) +
+                  " bytes)");
+      continue;
+    }
+    const auto [was, added] = first.emplace(path, loc);
+    if (!added) {
+      problem(loc, full, "given twice, also at " + was->second.str() + " (give each key's provenance once)");
+      continue;
+    }
+    desc_.provenance[path] = text;
   }
 }
 
@@ -361,28 +702,6 @@ bool Loader::gate_applies(const KeySpec& k, int index) const {
   if (k.gate_key == "pantograph[].kind" && index >= 0 && static_cast<std::size_t>(index) < desc_.pantographs.size())
     value = desc_.pantographs[static_cast<std::size_t>(index)].kind;
   return std::find(k.gate_values.begin(), k.gate_values.end(), value) != k.gate_values.end();
-}
-
-// location of the innermost table that exists on the way to a key
-SourceLoc Loader::nearest_table(const std::string& key) const {
-  SourceLoc best{file_, 0, 0};
-  const toml::table* t = &root_;
-  std::stringstream ss(key);
-  std::string seg;
-  while (t && std::getline(ss, seg, '.')) {
-    auto br = seg.find('[');
-    const toml::node* n = t->get(seg.substr(0, br));
-    if (!n) break;
-    if (br != std::string::npos) {
-      auto* a = n->as_array();
-      std::size_t idx = std::stoul(seg.substr(br + 1));
-      if (!a || idx >= a->size()) break;
-      n = a->get(idx);
-    }
-    t = n->as_table();
-    if (t) best = {file_, static_cast<int>(n->source().begin.line), static_cast<int>(n->source().begin.column)};
-  }
-  return best;
 }
 
 // defaults for absent keys, "missing" for required ones, "not used" for gated-off ones
@@ -405,7 +724,14 @@ void Loader::fill_missing() {
       if (seen_.count(key) || !gate_applies(k, per_pan ? i : -1)) continue;
       bool required = k.gate_key.empty() ? (!k.default_value && k.default_note.empty()) : k.required_when_gated;
       if (required) {
-        problem(nearest_table(key), key, "missing (required; " + spec::describe_allowed(k) + ")");
+        // at its table, or the innermost one the file has, or the file's first line
+        const SourceLoc loc = location_of(desc_, key);
+        const std::string table = key.substr(0, key.rfind('.'));
+        std::string note;
+        if (key.find('.') != std::string::npos && !desc_.table_locations.count(table))
+          note =
+              "; the file has no " + (table.compare(0, 11, "pantograph[") == 0 ? table : "[" + table + "]") + " table";
+        problem(loc, key, "missing (required; " + spec::describe_allowed(k) + note + ")");
       } else if (k.default_value) {
         k.set(desc_, per_pan ? i : -1, *k.default_value);
         desc_.defaulted_keys.push_back(key);
@@ -417,19 +743,46 @@ void Loader::fill_missing() {
   }
 }
 
+// the file's size and nesting, before the parser sees it
+bool Loader::within_limits(const std::string& text) {
+  const std::uintmax_t size = std::max<std::uintmax_t>(total_bytes_, text.size());
+  if (size > spec::kMaxSceneBytes) {
+    // located at the first byte past the limit
+    const std::size_t limit = spec::kMaxSceneBytes;
+    const std::size_t line_start =
+        text.rfind('\n', limit - 1) == std::string::npos ? 0 : text.rfind('\n', limit - 1) + 1;
+    const int line =
+        1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(limit), '\n'));
+    const std::string how_big =
+        total_bytes_ == kUnknownSize ? "is longer" : "has " + std::to_string(size) + " bytes, more";
+    problem({file_, line, column_of(text, line_start, limit)}, "(file)",
+            "the scene file " + how_big + " than a scene may have (at most " + std::to_string(limit) +
+                " bytes = 4 MiB; real scenes have a few KB)");
+    return false;
+  }
+  NestingScan scan(text);
+  if (scan.too_deep()) {
+    problem({file_, scan.line(), scan.column()}, "(nesting)", too_deep_message());
+    return false;
+  }
+  return true;
+}
+
 SceneDesc Loader::run(const std::string& text, const std::vector<Override>& overrides) {
   desc_.source_path = file_;
+  if (!within_limits(text)) fail();
   try {
     root_ = toml::parse(std::string_view(text), std::string_view(file_));
   } catch (const toml::parse_error& e) {
     problem({file_, static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column)}, "(syntax)",
             std::string(e.description()) + " (the file must be valid TOML)");
-    throw SceneError(problems_);
+    fail();
   }
   for (const auto& o : overrides) apply_override(o);
   walk(root_, "");
   if (desc_.pantographs.empty())
-    problem({file_, 0, 0}, "pantograph", "missing: a scene needs at least one [[pantograph]] table");
+    problem({file_, 1, 1}, "pantograph",
+            "missing: a scene needs at least one [[pantograph]] table (the file has none)");
   fill_missing();
   // derived values need consistent types; cross-check only a scene that typed cleanly
   if (problems_.empty()) {
@@ -457,16 +810,22 @@ SceneDesc Loader::run(const std::string& text, const std::vector<Override>& over
     for (std::size_t i = 0; i < desc_.pantographs.size(); ++i)
       desc_.value_text["pantograph[" + std::to_string(i) + "].name"] = "\"" + desc_.pantographs[i].name + "\"";
   }
-  if (!problems_.empty()) {
-    // command-line problems first, then in file order
-    std::stable_sort(problems_.begin(), problems_.end(), [](const SceneProblem& a, const SceneProblem& b) {
-      const bool sa = a.loc.file == "--set", sb = b.loc.file == "--set";
-      if (sa != sb) return sa;
-      return std::make_pair(a.loc.line, a.loc.column) < std::make_pair(b.loc.line, b.loc.column);
-    });
-    throw SceneError(problems_);
-  }
+  if (!problems_.empty()) fail();
   return desc_;
+}
+
+// the problems, command-line ones first, then in file order, and how many more there were
+void Loader::fail() {
+  std::stable_sort(problems_.begin(), problems_.end(), [](const SceneProblem& a, const SceneProblem& b) {
+    const bool sa = a.loc.file == "--set", sb = b.loc.file == "--set";
+    if (sa != sb) return sa;
+    return std::make_pair(a.loc.line, a.loc.column) < std::make_pair(b.loc.line, b.loc.column);
+  });
+  if (dropped_ > 0)
+    problems_.push_back({problems_.back().loc, "(more)",
+                         std::to_string(dropped_) + " more problems not listed (at most " +
+                             std::to_string(spec::kMaxProblems) + " are; fix these first)"});
+  throw SceneError(problems_);
 }
 
 }  // namespace
@@ -486,11 +845,20 @@ SceneDesc load_scene_text(const std::string& text, const std::string& path, cons
 }
 
 SceneDesc load_scene(const std::string& path, const std::vector<Override>& overrides) {
+  std::error_code ec;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError({{{path, 0, 0}, "(file)", "cannot open the scene file (give a readable TOML file)"}});
-  std::stringstream buf;
-  buf << in.rdbuf();
-  return load_scene_text(buf.str(), path, overrides);
+  if (!in || std::filesystem::is_directory(path, ec))
+    throw SceneError({{{path, 0, 0}, "(file)", "cannot open the scene file (give a readable TOML file)"}});
+  // at most one byte more than a scene may have: enough to refuse a larger file, or an endless stream
+  std::string text(spec::kMaxSceneBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  std::uintmax_t total = 0;
+  if (text.size() > spec::kMaxSceneBytes) {
+    total = std::filesystem::file_size(path, ec);
+    if (ec || total <= spec::kMaxSceneBytes) total = kUnknownSize;
+  }
+  return Loader(path, total).run(text, overrides);
 }
 
 }  // namespace wirewave

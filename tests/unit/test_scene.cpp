@@ -1,4 +1,5 @@
 // Scene parsing: config path of every key, every class of bad input, overrides, reference doc.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <functional>
@@ -377,4 +378,288 @@ TEST_CASE("docs/scene-reference.md is the one the spec table generates") {
   INFO("regenerate with: build/wirewave scene-reference > docs/scene-reference.md");
   CHECK(committed == scene_reference_markdown());
   for (const auto& k : spec::keys()) CHECK(committed.find(k.key.substr(k.key.rfind('.') + 1)) != std::string::npos);
+}
+
+namespace {
+// a line of a problem as printed: one line, no terminal control characters
+bool one_clean_line(const std::string& s) {
+  for (unsigned char c : s)
+    if (c < 0x20 || c == 0x7f) return false;
+  return true;
+}
+}  // namespace
+
+TEST_CASE("hostile nesting is refused before the TOML parser sees it, at the line where it gets too deep", "[scene]") {
+  const std::string ok = wwtest::simple_scene(4);
+  // the parser recurses on each of these (and built 50 000 deep headers until the stack ran out)
+  std::string header = "[a", dotted = "a", inline_table, arrays;
+  for (int i = 1; i < 50000; ++i) header += ".a", dotted += ".a";
+  for (int i = 0; i < 50000; ++i) inline_table += "{a=", arrays += "[";
+  inline_table += "1" + std::string(50000, '}');
+  arrays += "1" + std::string(50000, ']');
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"table header", header + "]\nx = 1\n"},
+      {"dotted key", dotted + " = 1\n"},
+      {"inline tables", "x = " + inline_table + "\n"},
+      {"arrays", "x = " + arrays + "\n"},
+      {"arrays over several lines, after a string and a comment that look deep",
+       "s = \"[[[[{{{{\"\nt = '''\n[[[[\n'''\n# [[[[[[[[[[[[[[[[[[[[\nx = [\n" + arrays + "\n]\n"},
+  };
+  for (const auto& [what, deep] : cases) {
+    INFO(what);
+    auto ps = problems_of("schema_version = 1\n" + deep + ok);
+    INFO(dump(ps));
+    REQUIRE(ps.size() == 1);
+    CHECK(ps[0].key == "(nesting)");
+    CHECK(ps[0].message.find("nested deeper than 16") != std::string::npos);
+    CHECK(ps[0].loc.line >= 2);
+  }
+  // the 17th part of a header is where the limit is crossed: "[a" then ".a" sixteen times
+  auto ps = problems_of("schema_version = 1\n" + header + "]\n");
+  REQUIRE(ps.size() == 1);
+  CHECK(ps[0].loc.line == 2);
+  CHECK(ps[0].loc.column == 34);
+  // a real scene's nesting, and strings or comments full of brackets, are not counted
+  CHECK(problems_of(ok + "[provenance]\ncatenary.supports.steady_arm_mass_kg = \"[A] [[[[[[[[[[[[[[[[[[ x\"\n"
+                         "# {{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{\n"
+                         "\"pantograph[0].masses_kg\" = '''[S] ]]]]]]]]]]]]\n[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[['''\n")
+            .empty());
+  // an override is held to the same limit (and to one value)
+  ps = problems_of(ok, {{"run.speed_kmh", arrays, ""}, {"run.end_m", "100.0\n[a]\nb = 1", ""}});
+  INFO(dump(ps));
+  CHECK(has(ps, "run.speed_kmh", "nested deeper than 16"));
+  CHECK(has(ps, "run.end_m", "as one TOML value"));
+  std::string path = "a";
+  for (int i = 0; i < 20; ++i) path += ".a";
+  CHECK(has(problems_of(ok, {{path, "1", ""}}), path, "more than 16 parts"));
+}
+
+TEST_CASE("a deep [provenance] is refused in one pass; nested and quoted forms both still read", "[scene]") {
+  const std::string ok = wwtest::simple_scene(4);
+  std::string deep = "[provenance]\na";
+  for (int i = 1; i < 20000; ++i) deep += ".a";
+  auto ps = problems_of(ok + deep + " = \"[A] x\"\n");
+  INFO(dump(ps));
+  REQUIRE(ps.size() == 1);
+  CHECK(ps[0].key == "(nesting)");
+  CHECK(ps[0].loc.line > 1);
+  // a table per part, a dotted key, a quoted key: the same provenance
+  const SceneDesc s = load_scene_text(ok + "[provenance]\n\"run.speed_kmh\" = \"[A] quoted\"\n"
+                                           "catenary.span_length_m = \"[S] dotted\"\n"
+                                           "[provenance.catenary.contact_wire]\ntension_N = \"[P] table\"\n",
+                                      "p.toml");
+  CHECK(s.provenance.at("run.speed_kmh") == "[A] quoted");
+  CHECK(s.provenance.at("catenary.span_length_m") == "[S] dotted");
+  CHECK(s.provenance.at("catenary.contact_wire.tension_N") == "[P] table");
+  // the same key twice (quoted and dotted) is refused, not silently overridden
+  ps = problems_of(ok + "[provenance]\n\"run.speed_kmh\" = \"[A] one\"\nrun.speed_kmh = \"[A] two\"\n");
+  INFO(dump(ps));
+  CHECK(has(ps, "provenance.run.speed_kmh", "given twice"));
+  // a part longer than any key names none, and is not echoed whole
+  ps = problems_of(ok + "[provenance]\n\"" + std::string(100000, 'q') + "\" = \"[A] x\"\n");
+  REQUIRE(ps.size() == 1);
+  CHECK(ps[0].key.size() < 200);
+}
+
+TEST_CASE("a scene file over 4 MiB is refused at the line where the limit is crossed", "[scene]") {
+  const std::string ok = wwtest::simple_scene(4);
+  // 60 000 comment lines of 79 bytes: the limit falls inside line 53 093
+  std::string big = ok;
+  const std::size_t ok_lines = static_cast<std::size_t>(std::count(ok.begin(), ok.end(), '\n'));
+  while (big.size() <= spec::kMaxSceneBytes) big += "#" + std::string(77, '-') + "\n";
+  auto ps = problems_of(big);
+  INFO(dump(ps));
+  REQUIRE(ps.size() == 1);
+  CHECK(ps[0].key == "(file)");
+  CHECK(ps[0].message.find("at most 4194304 bytes") != std::string::npos);
+  CHECK(ps[0].loc.line == static_cast<int>(ok_lines + (spec::kMaxSceneBytes - ok.size()) / 79 + 1));
+  // exactly at the limit is still read
+  std::string at_limit = ok + "#";
+  at_limit += std::string(spec::kMaxSceneBytes - at_limit.size(), '-');
+  CHECK(problems_of(at_limit).empty());
+}
+
+TEST_CASE("a quoted key name with a dot is refused: it would silently override the key of its table", "[scene]") {
+  const std::string ok = wwtest::simple_scene(4);
+  auto ps = problems_of("\"run.speed_kmh\" = 300.0\n" + ok + "[run]\nspeed_kmh = 200.0\n");
+  INFO(dump(ps));
+  REQUIRE(ps.size() == 1);
+  CHECK(ps[0].key == "\"run.speed_kmh\"");
+  CHECK(ps[0].loc.line == 1);
+  CHECK(ps[0].message.find("write it unquoted, run.speed_kmh = ..., or speed_kmh = ... in [run]") != std::string::npos);
+  // at any level, and names with brackets (which would pose as a pantograph's index)
+  ps = problems_of(ok + "[run]\n\"x.speed_kmh\" = 1.0\n[\"pantograph[0]\"]\nstatic_force_N = 1.0\n");
+  INFO(dump(ps));
+  CHECK(has(ps, "run.\"x.speed_kmh\"", "in [run.x]"));
+  CHECK(has(ps, "\"pantograph[0]\"", "a key name with [ or ]"));
+  CHECK(ps.size() == 2);
+}
+
+TEST_CASE("problems of keys not in the file are located at their table, or at line 1", "[scene]") {
+  const std::string ok = wwtest::simple_scene(4);
+  SECTION("a required key missing with its table") {
+    auto ps = problems_of("schema_version = 1\n[[pantograph]]\nkind = \"constant_force\"\n");
+    INFO(dump(ps));
+    REQUIRE(has(ps, "catenary.contact_wire.tension_N", "the file has no [catenary.contact_wire] table"));
+    for (const auto& p : ps) CHECK(p.loc.line > 0);
+    ps = problems_of("[catenary]\nspan_count = 4\n[[pantograph]]\nkind = \"constant_force\"\n");
+    INFO(dump(ps));
+    CHECK(has(ps, "catenary.contact_wire.tension_N", "missing", 1));
+  }
+  SECTION("a consistency problem of a defaulted key") {
+    // 5 kN on 1.35 kg/m carries waves at 219 km/h, below the default 250 km/h
+    std::string slow = ok;
+    slow.replace(slow.find("tension_N = 20000.0"), 19, "tension_N = 5000.0");
+    auto ps = problems_of(slow);
+    INFO(dump(ps));
+    REQUIRE(has(ps, "run.speed_kmh", "not below the contact-wire wave speed"));
+    CHECK(has(ps, "run.speed_kmh", "(not in the file: the default)", 1));
+    ps = problems_of(slow + "[run]\nmodel = \"stiffness\"\n");
+    CHECK(has(ps, "run.speed_kmh", "wave speed", static_cast<int>(std::count(slow.begin(), slow.end(), '\n')) + 1));
+    // the model's checks too: the default step against a very stiff contact spring
+    const SceneDesc s = load_scene_text(ok + "[contact]\nstiffness_N_m = 1e9\n", "stiff.toml");
+    try {
+      build_model(s);
+      FAIL("no error");
+    } catch (const SceneError& e) {
+      INFO(dump(e.problems()));
+      REQUIRE(has(e.problems(), "run.time_step_s", "stability limit"));
+      for (const auto& p : e.problems()) CHECK(p.loc.line > 0);
+    }
+  }
+  SECTION("no pantograph") {
+    std::string none = ok.substr(0, ok.find("[[pantograph]]"));
+    auto ps = problems_of(none);
+    INFO(dump(ps));
+    REQUIRE(ps.size() == 1);
+    CHECK(has(ps, "pantograph", "at least one [[pantograph]]", 1));
+    CHECK(ps[0].str().rfind("bad.toml:1:1: error: pantograph: ", 0) == 0);
+  }
+  SECTION("every problem of a scene file has a line, those of --set say --set") {
+    auto ps = problems_of("[catenary]\nkind = \"stitched\"\n",
+                          {{"run.speed_kmh", "2000.0", ""}, {"run.modes", "{a = 1}", ""}});
+    INFO(dump(ps));
+    REQUIRE(ps.size() > 3);
+    for (const auto& p : ps) CHECK((p.loc.file == "--set" ? p.loc.line == 0 : p.loc.line > 0));
+    CHECK(has(ps, "run.speed_kmh", "out of range"));
+    CHECK(has(ps, "run.modes", "expected an integer, got a table"));
+  }
+}
+
+TEST_CASE("values echoed in messages cannot forge lines or reach the terminal, and are shortened", "[scene]") {
+  const std::string ok = wwtest::simple_scene(4);
+  // a choice with a newline, an ESC sequence, a C1 CSI and DEL; a key name with a newline
+  const std::string forged = "fe\\nbad.toml:1:1: error: run.model: forged\\u001b[31m red \\u009b2J\\u007f";
+  auto ps = problems_of(ok + "[run]\nmodel = \"" + forged + "\"\n\"x\\ny\\u001b\" = 1\n");
+  INFO(dump(ps));
+  REQUIRE(ps.size() == 2);
+  for (const auto& p : ps) {
+    CHECK(p.message.find('\n') == std::string::npos);
+    CHECK(p.message.find('\x1b') == std::string::npos);
+    CHECK(p.key.find('\n') == std::string::npos);
+    CHECK(one_clean_line(p.str()));
+  }
+  CHECK(has(ps, "run.model",
+            "\"fe\\nbad.toml:1:1: error: run.model: forged\\x1b[31m red \\u009b2J\\x7f\" is not allowed"));
+  CHECK(has(ps, "run.x\\ny\\x1b", "unknown key"));
+  // a long value: its start and its size
+  ps = problems_of(ok + "[run]\nmodel = \"" + std::string(5000, 'z') + "\"\n");
+  REQUIRE(ps.size() == 1);
+  CHECK(ps[0].message.find(std::string(60, 'z') + "... (5000 bytes)\" is not allowed") != std::string::npos);
+  CHECK(ps[0].message.size() < 200);
+  // an override's value and key alike
+  ps = problems_of(ok, {{"run.model", "\"a\\u001bb\"", ""}, {"run.x\x1b[2J", "1", ""}});
+  INFO(dump(ps));
+  for (const auto& p : ps) CHECK(one_clean_line(p.str()));
+  CHECK(spec::echo("\xff\xc0\x8a ok \xe2\x82\xac") == "\\xff\\xc0\\x8a ok \xe2\x82\xac");
+}
+
+TEST_CASE("nan and inf are refused as not finite, from the file and from --set", "[scene]") {
+  const std::string ok = wwtest::simple_scene(4);
+  auto ps = problems_of(ok, {parse_override("run.speed_kmh=nan")});
+  INFO(dump(ps));
+  REQUIRE(ps.size() == 1);
+  CHECK(has(ps, "run.speed_kmh", "nan is not a finite number (nan and inf are not allowed; a number >= 1"));
+  CHECK_FALSE(has(ps, "run.speed_kmh", "got a number"));
+  ps = problems_of(ok + "[run]\nspeed_kmh = -inf\nend_m = inf\n[contact]\nstiffness_N_m = +nan\n");
+  INFO(dump(ps));
+  CHECK(has(ps, "run.speed_kmh", "-inf is not a finite number", -1));
+  CHECK(has(ps, "run.end_m", "inf is not a finite number"));
+  CHECK(has(ps, "contact.stiffness_N_m", "nan is not a finite number"));
+  ps = problems_of(ok, {{"pantograph[0].masses_kg", "[7.0, nan]", ""}});
+  CHECK(has(ps, "pantograph[0].masses_kg", "element nan is not a finite number"));
+}
+
+TEST_CASE("a huge unknown key gets no suggestion, and is answered without comparing it", "[scene]") {
+  const std::string ok = wwtest::simple_scene(4);
+  const std::string huge(100000, 'k');
+  auto ps = problems_of(ok + "[run]\n" + huge + " = 1\n[" + huge + "]\n");
+  INFO(dump(ps));
+  REQUIRE(ps.size() == 2);
+  CHECK(has(ps, "run." + std::string(116, 'k') + "... (100004 bytes)", "unknown key (see docs/scene-reference.md)"));
+  CHECK(ps[1].message == "unknown table");
+  for (const auto& p : ps) CHECK(p.str().size() < 300);
+  // by construction: a name over twice the longest key is not compared (the edit distance is quadratic)
+  CHECK(spec::closest_key(std::string(2 * spec::longest_key() + 1, 'k')).empty());
+  CHECK(spec::closest_key("run.speed_kmhh") == "run.speed_kmh");
+}
+
+TEST_CASE("a million-element array gives one bounded problem, not one per element", "[scene]") {
+  std::string text = wwtest::simple_scene(4);
+  std::string many = "[1";
+  for (int i = 1; i < 1000000; ++i) many += ",1";
+  many += "]";
+  const auto at = text.find("[5.0, 10.5");
+  text.replace(at, text.find(']', at) + 1 - at, many);
+  auto ps = problems_of(text);
+  INFO(dump(ps).substr(0, 2000));
+  REQUIRE(ps.size() == 1);
+  CHECK(has(ps, "catenary.droppers.positions_m", "has 1000000 elements (an array of 1 to 1000 numbers"));
+  CHECK(ps[0].str().size() < 300);
+  // within the size, many droppers out of order or outside the span: one problem of each kind
+  std::string hundreds = "[";
+  for (int i = 0; i < 500; ++i) hundreds += std::string(i ? ", " : "") + (i % 2 ? "70.0" : "1.0");
+  ps = problems_of(wwtest::simple_scene(4), {{"catenary.droppers.positions_m", hundreds + "]", ""}});
+  INFO(dump(ps));
+  REQUIRE(ps.size() == 2);
+  CHECK(has(ps, "catenary.droppers.positions_m", "dropper at 70 m and 249 more are not inside the span"));
+  CHECK(has(ps, "catenary.droppers.positions_m", "(70 is followed by 1 and 248 more)"));
+}
+
+TEST_CASE("names and free text have a bounded length; speed a physical lower bound", "[scene]") {
+  const std::string ok = wwtest::simple_scene(4);
+  const std::string huge(1 << 20, 'n');
+  auto ps = problems_of("name = \"" + huge + "\"\ndescription = \"" + huge + "\"\n" + ok.substr(ok.find("[catenary]")) +
+                        "name = \"" + huge + "\"\n");
+  INFO(dump(ps).substr(0, 2000));
+  REQUIRE(ps.size() == 3);
+  CHECK(has(ps, "name", "... (1048576 bytes)\" is too long (a string of at most 256 bytes)"));
+  CHECK(has(ps, "description", "is too long (a string of at most 4096 bytes)"));
+  CHECK(has(ps, "pantograph[0].name", "is too long (a string of at most 256 bytes)"));
+  for (const auto& p : ps) CHECK(p.str().size() < 300);
+  CHECK(problems_of("name = \"" + std::string(256, 'n') + "\"\n" + ok.substr(ok.find("[catenary]"))).empty());
+  // 1e-300 km/h would take 1e300 steps; below walking pace is refused
+  ps = problems_of(ok, {{"run.speed_kmh", "1e-300", ""}});
+  CHECK(has(ps, "run.speed_kmh", "1e-300 is out of range (a number >= 1 and <= 1000 km/h)"));
+  CHECK(problems_of(ok, {{"run.speed_kmh", "1.0", ""}}).empty());
+}
+
+TEST_CASE("a wide hostile scene costs a bounded answer: pantographs and problems are capped", "[scene]") {
+  const std::string ok = wwtest::simple_scene(4);
+  // 250 000 empty [[pantograph]] tables: refused as a whole past the 64th, not key by key
+  std::string many = ok;
+  for (int i = 0; i < 250000; ++i) many += "[[pantograph]]\n";
+  auto ps = problems_of(many);
+  REQUIRE_FALSE(ps.empty());
+  CHECK(has(ps, "pantograph", "the scene has 250001 [[pantograph]] tables (at most 64",
+            static_cast<int>(std::count(ok.begin(), ok.end(), '\n')) + 64));
+  CHECK(ps.size() < 300);
+  // 5000 unknown keys: the first 1000 problems, then how many more
+  std::string keys = ok + "[run]\n";
+  for (int i = 0; i < 5000; ++i) keys += "k" + std::to_string(i) + " = 1\n";
+  ps = problems_of(keys);
+  REQUIRE(ps.size() == spec::kMaxProblems + 1);
+  CHECK(ps.back().key == "(more)");
+  CHECK(ps.back().message.find("4000 more problems not listed") == 0);
+  CHECK(ps.back().loc.line > 0);
 }

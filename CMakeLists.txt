@@ -136,6 +136,7 @@ add_executable(wirewave_tests
   tests/cli/test_cli.cpp
   tests/cli/test_browser.cpp
   tests/cli/test_sweep.cpp
+  tests/cli/test_readback.cpp
   tests/render/test_render.cpp
 )
 target_include_directories(wirewave_tests PRIVATE src)

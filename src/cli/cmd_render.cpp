@@ -1,7 +1,10 @@
 // wirewave render SCENE -o DIR [--view V] [--fps N] [--width W --height H] [--format F]: frames
 // of the run at t_k = k / fps (frame_00000.png ...), or an MP4 through ffmpeg, or a GIF preview.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 
@@ -11,6 +14,7 @@
 #include "wirewave/output.h"
 #include "wirewave/png.h"
 #include "wirewave/render.h"
+#include "wirewave/scene.h"
 #include "wirewave/simulate.h"
 
 namespace wirewave::cli {
@@ -18,12 +22,88 @@ namespace wirewave::cli {
 namespace {
 struct RenderArgs : SceneArgs {
   std::string out_dir, view = "follow", format = "png", from_dir;
-  double fps = 0;
-  int width = 0, height = 0;
+  std::string fps, width, height;  // as typed: they become render.* scene overrides
+  CLI::Option *fps_opt = nullptr, *width_opt = nullptr, *height_opt = nullptr;
 };
 
+/// At most this many frames: the run keeps the wire field at the two steps around each frame,
+/// and every frame's state, before drawing (up to 0.17 MB a frame on the 2401 stations of the
+/// EN 50318 line), so frames are memory.
+constexpr long kMaxFrames = 10000;
+/// At most this many pixels over all frames (about 3 minutes of drawing at 55 frames/s of
+/// 1280 x 720, and 40 GB of BGRA through the PNG or video writer).
+constexpr double kMaxPixels = 1e10;
+
+// a render option given on the command line and the scene key it sets
+struct KeyOption {
+  std::string flag, key, value;
+};
+
+std::vector<KeyOption> key_options(const RenderArgs& a) {
+  std::vector<KeyOption> out;
+  if (a.fps_opt && a.fps_opt->count()) out.push_back({"--fps", "render.fps", a.fps});
+  if (a.width_opt && a.width_opt->count()) out.push_back({"--width", "render.width_px", a.width});
+  if (a.height_opt && a.height_opt->count()) out.push_back({"--height", "render.height_px", a.height});
+  return out;
+}
+
+// an option's text as a TOML integer when it is an integral number ("30", "30.0", "1e9"), else
+// as typed (the scene loader then says what is wrong with "inf", "nan", "12.5" or "abc")
+std::string integer_text(const std::string& s) {
+  char* end = nullptr;
+  const double x = std::strtod(s.c_str(), &end);
+  if (end == s.c_str() || *end != '\0' || !std::isfinite(x) || x != std::floor(x) || std::abs(x) >= 1e15) return s;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.0f", x);
+  return buf;
+}
+
+// the scene with --fps/--width/--height as overrides of their render.* keys (replacing a --set of
+// the same key), so the spec table's ranges and the cross-checks (even sizes) judge them like the
+// keys; a problem with a key an option set is located at the option
+SceneDesc load_with_options(const RenderArgs& a) {
+  const auto options = key_options(a);
+  SceneArgs with = a;
+  for (const auto& o : options) {
+    auto& sets = with.sets;
+    sets.erase(
+        std::remove_if(sets.begin(), sets.end(), [&](const std::string& s) { return parse_override(s).key == o.key; }),
+        sets.end());
+    sets.push_back(o.key + "=" + integer_text(o.value));
+  }
+  try {
+    return load(with);
+  } catch (const SceneError& e) {
+    std::vector<SceneProblem> problems = e.problems();
+    for (auto& p : problems)
+      for (const auto& o : options)
+        if (p.loc.file == "--set" && p.key == o.key) p.loc = {o.flag, 0, 0};
+    throw SceneError(problems);
+  }
+}
+
+// refuse, before any run, a request for more frames or pixels than the budget
+void check_budget(const RenderArgs& a, const SceneDesc& scene, const Model& model) {
+  const long frames = frame_count(model, scene.render.fps);
+  const double pixels = static_cast<double>(frames) * scene.render.width_px * scene.render.height_px;
+  if (frames <= kMaxFrames && pixels <= kMaxPixels) return;
+  const auto options = key_options(a);
+  SourceLoc loc{scene.source_path, 0, 0};
+  if (!options.empty())
+    loc = {options.front().flag, 0, 0};
+  else if (scene.locations.count("render.fps"))
+    loc = scene.locations.at("render.fps");
+  char msg[400];
+  std::snprintf(msg, sizeof msg,
+                "%ld frames (%.3g s at %d fps) of %d x %d px, %.3g pixels in all, are over the budget (at most %ld "
+                "frames and %.3g pixels: lower --fps or --width/--height, or shorten the run with run.end_m)",
+                frames, model.duration_s(), scene.render.fps, scene.render.width_px, scene.render.height_px, pixels,
+                kMaxFrames, kMaxPixels);
+  throw scene_error(loc, "render", msg);
+}
+
 int render(const RenderArgs& a) {
-  SceneDesc scene = load(a);
+  const SceneDesc scene = load_with_options(a);
   View view;
   try {
     view = parse_view(a.view);
@@ -32,27 +112,26 @@ int render(const RenderArgs& a) {
   }
   if (a.format != "png" && a.format != "mp4" && a.format != "gif")
     throw scene_error({"--format", 0, 0}, "--format", "'" + a.format + "' is not allowed (one of png, mp4, gif)");
-  const double fps = a.fps > 0 ? a.fps : scene.render.fps;
-  RenderOptions o = render_options(scene, view);
-  if (a.width > 0) o.width_px = a.width;
-  if (a.height > 0) o.height_px = a.height;
-  if (a.format != "png" && (o.width_px % 2 || o.height_px % 2))
-    throw scene_error({"--width", 0, 0}, "--width/--height", "H.264 needs an even width and height");
+  const double fps = scene.render.fps;
+  const RenderOptions o = render_options(scene, view);
   if (a.format != "png") require_ffmpeg("--format " + a.format);  // before the run, not after
 
-  // the run, keeping the wire field around every frame time, or a simulate --frames folder
+  // the run, keeping the wire field around every frame time, or a simulate --frames folder (made
+  // from the scene as --set gives it: the options change only the drawing)
   Model model;
   Recording rec;
   if (!a.from_dir.empty()) {
-    CompletedRun run = reuse_run(a, a.from_dir);
+    CompletedRun run = reuse_run(a, a.from_dir);  // a.sets: the options are not in them
     model = std::move(run.model);
     rec = std::move(run.rec);
+    check_budget(a, scene, model);
     if (!has_frame_fields(model, rec, fps))
       throw scene_error({a.from_dir + "/frames.bin", 0, 0}, "--from",
                         "the folder keeps no wire field at " + std::to_string(static_cast<int>(fps)) +
                             " fps (simulate it with --frames and the same render.fps, or drop --from)");
   } else {
     model = build_model(scene);
+    check_budget(a, scene, model);
     Progress bar(a.quiet, "simulate");
     rec = simulate(model, [&](double f) { bar(f); }, frame_field_steps(model, fps));
   }
@@ -102,9 +181,9 @@ void register_render(CLI::App& app, std::function<int()>& run) {
   add_scene_args(sub, *args);
   sub->add_option("-o,--output", args->out_dir, "output folder")->required();
   sub->add_option("--view", args->view, "follow (default), overview or perspective");
-  sub->add_option("--fps", args->fps, "frames per second (default render.fps of the scene)");
-  sub->add_option("--width", args->width, "frame width in pixels (default render.width_px)");
-  sub->add_option("--height", args->height, "frame height in pixels (default render.height_px)");
+  args->fps_opt = sub->add_option("--fps", args->fps, "frames per second, an integer (sets render.fps, 1 to 240)");
+  args->width_opt = sub->add_option("--width", args->width, "frame width in pixels (sets render.width_px, even)");
+  args->height_opt = sub->add_option("--height", args->height, "frame height in pixels (sets render.height_px, even)");
   sub->add_option("--format", args->format, "png (numbered frames, default), mp4 (H.264 via ffmpeg) or gif (preview)");
   sub->add_option("--from", args->from_dir,
                   "draw a `simulate --frames` folder of the same scene instead of running it again");

@@ -59,8 +59,12 @@ struct SimulationFiles {
 };
 
 /// Read a simulate folder made from `model`'s scene. Throws SceneError (naming the file, the
-/// line and the key) when a file is missing or malformed, or the folder was made from a
-/// different scene (every differing key is listed).
+/// line, the column and the key) when the folder was made from a different scene (every
+/// differing key is listed), or a file is missing, malformed, cut or edited: each CSV file must
+/// have the exact header simulate writes, one row per sample (t = k * interval) or per snapshot
+/// station, every cell a finite number; frames.bin the model's stations and droppers, the
+/// snapshots the run keeps in step order, and a size that matches its header (checked before
+/// anything is allocated).
 SimulationFiles read_simulation_files(const std::string& dir, const Model& model);
 
 /// Write files into `dir` atomically: they go to a temporary sibling folder that is renamed

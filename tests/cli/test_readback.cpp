@@ -155,3 +155,137 @@ TEST_CASE("readback: render refuses more frames or pixels than the budget before
   CHECK(r.err.find("over the budget (at most 10000 frames and 1e+10 pixels") != std::string::npos);
   CHECK_FALSE(fs::exists(dir + "/out"));
 }
+
+TEST_CASE("readback: an untampered simulate folder is read back", "[readback]") {
+  const std::string dir = copy_of_sim("good");
+  auto r = run_cli("report " + short_scene() + " --no-animation --from '" + dir + "/sim' -o '" + dir + "/rep'");
+  INFO(r.err);
+  CHECK(r.code == 0);
+  CHECK(fs::exists(dir + "/rep/index.html"));
+  // without frames.bin the wire shapes come from wire_shapes.csv
+  fs::remove(dir + "/sim/frames.bin");
+  r = run_cli("report " + short_scene() + " --no-animation --from '" + dir + "/sim' -o '" + dir + "/rep2'");
+  CHECK(r.code == 0);
+  CHECK(wwtest::read_file(dir + "/rep2/index.html").find("wire_shapes.png") != std::string::npos);
+}
+
+TEST_CASE("readback: wire_shapes.csv with rows out of order", "[readback]") {
+  const std::string dir = copy_of_sim("shapes_swapped");
+  fs::remove(dir + "/sim/frames.bin");  // the wire shapes are read from wire_shapes.csv only without it
+  auto rows = lines_of(wwtest::read_file(dir + "/sim/wire_shapes.csv"));
+  REQUIRE(rows.size() > 20);
+  // two stations of the first snapshot swapped: each snapshot must still cover every station in order
+  std::swap(rows[5], rows[6]);
+  write(dir + "/sim/wire_shapes.csv", joined(rows));
+  refused(dir, "wire_shapes.csv:6:", "position_m: row 5:");
+}
+
+TEST_CASE("readback: wire_shapes.csv with a row of another snapshot moved in", "[readback]") {
+  const std::string dir = copy_of_sim("shapes_moved");
+  fs::remove(dir + "/sim/frames.bin");
+  auto rows = lines_of(wwtest::read_file(dir + "/sim/wire_shapes.csv"));
+  // the last row (the last snapshot) moved to the front: a snapshot one station too long before
+  const std::string last = rows.back();
+  rows.pop_back();
+  rows.insert(rows.begin() + 1, last);
+  write(dir + "/sim/wire_shapes.csv", joined(rows));
+  refused(dir, "wire_shapes.csv:2:1", "time_s: row 1:");
+}
+
+TEST_CASE("readback: series.csv cut mid-file", "[readback]") {
+  SECTION("at a row's end: too few rows") {
+    const std::string dir = copy_of_sim("series_rows");
+    auto rows = lines_of(wwtest::read_file(dir + "/sim/series.csv"));
+    rows.resize(rows.size() / 2);
+    write(dir + "/sim/series.csv", joined(rows));
+    refused(dir, "series.csv", "the file is cut");
+  }
+  SECTION("inside a number of a row's last cell: the row has all its cells but no line end") {
+    const std::string dir = copy_of_sim("series_cut");
+    const std::string text = wwtest::read_file(dir + "/sim/series.csv");
+    const std::size_t eol = text.find('\n', text.size() / 2);
+    write(dir + "/sim/series.csv", text.substr(0, eol - 2));
+    refused(dir, "series.csv", "row: the last row has no line end: the file is cut");
+  }
+}
+
+TEST_CASE("readback: series.csv with a NaN cell", "[readback]") {
+  const std::string dir = copy_of_sim("series_nan");
+  auto rows = lines_of(wwtest::read_file(dir + "/sim/series.csv"));
+  // row 10 (line 11): its contact force (column 3) replaced
+  std::vector<std::string> cells;
+  std::stringstream ss(rows[10]);
+  for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+  const int col = static_cast<int>(cells[0].size() + cells[1].size() + 2) + 1;
+  cells[2] = "nan";
+  rows[10] = cells[0];
+  for (std::size_t i = 1; i < cells.size(); ++i) rows[10] += "," + cells[i];
+  write(dir + "/sim/series.csv", joined(rows));
+  refused(dir, "series.csv:11:" + std::to_string(col), "p0_contact_force_N: row 10: 'nan' is not a finite number");
+}
+
+TEST_CASE("readback: series.csv with its rows reversed", "[readback]") {
+  const std::string dir = copy_of_sim("series_reversed");
+  auto rows = lines_of(wwtest::read_file(dir + "/sim/series.csv"));
+  std::reverse(rows.begin() + 1, rows.end());
+  write(dir + "/sim/series.csv", joined(rows));
+  refused(dir, "series.csv:2:1", "time_s: row 1:");
+}
+
+TEST_CASE("readback: series.csv with a column renamed", "[readback]") {
+  const std::string dir = copy_of_sim("series_header");
+  auto rows = lines_of(wwtest::read_file(dir + "/sim/series.csv"));
+  rows[0].replace(rows[0].find("p0_contact_force_N"), 18, "p0_contact_force_kN");
+  write(dir + "/sim/series.csv", joined(rows));
+  refused(dir,
+          "series.csv:1:", "header: column 3 is 'p0_contact_force_kN', where simulate writes 'p0_contact_force_N'");
+}
+
+TEST_CASE("readback: supports.csv cut", "[readback]") {
+  const std::string dir = copy_of_sim("supports_cut");
+  auto rows = lines_of(wwtest::read_file(dir + "/sim/supports.csv"));
+  REQUIRE(rows[0].find("support_at_") != std::string::npos);
+  rows.resize(rows.size() - 100);
+  write(dir + "/sim/supports.csv", joined(rows));
+  refused(dir, "supports.csv", "the file is cut");
+}
+
+TEST_CASE("readback: frames.bin announcing a huge snapshot count", "[readback]") {
+  const std::string dir = copy_of_sim("frames_huge");
+  std::string bin = wwtest::read_file(dir + "/sim/frames.bin");
+  const std::size_t eol = bin.find('\n');
+  std::istringstream header(bin.substr(0, eol));
+  std::vector<std::string> words;
+  for (std::string w; header >> w;) words.push_back(w);
+  REQUIRE(words.size() == 7);
+  words[3] = "999999999999999";  // would be petabytes of snapshots
+  std::string line;
+  for (const auto& w : words) line += (line.empty() ? "" : " ") + w;
+  write(dir + "/sim/frames.bin", line + bin.substr(eol));
+  refused(dir, "frames.bin:1:1", "header: 999999999999999 snapshots of");
+}
+
+TEST_CASE("readback: frames.bin truncated", "[readback]") {
+  const std::string dir = copy_of_sim("frames_cut");
+  const std::string bin = wwtest::read_file(dir + "/sim/frames.bin");
+  write(dir + "/sim/frames.bin", bin.substr(0, bin.size() - 1000));
+  refused(dir, "frames.bin:1:1", "the file is cut or edited");
+}
+
+TEST_CASE("readback: frames.bin with two snapshots swapped", "[readback]") {
+  const std::string dir = copy_of_sim("frames_swapped");
+  std::string bin = wwtest::read_file(dir + "/sim/frames.bin");
+  // the header's counts give the layout
+  std::istringstream header(bin.substr(0, bin.find('\n')));
+  std::string magic;
+  std::size_t version = 0, n = 0, count = 0, nd = 0, mw = 0, sw = 0;
+  header >> magic >> version >> n >> count >> nd >> mw >> sw;
+  REQUIRE(count > 3);
+  const std::size_t body = bin.find('\n') + 1 + n * 8, snap = 8 + 4 * (n * (1 + mw + sw) + nd);
+  REQUIRE(bin.size() == body + count * snap);
+  const std::string first = bin.substr(body + snap, snap);
+  bin.replace(body + snap, snap, bin.substr(body + 2 * snap, snap));
+  bin.replace(body + 2 * snap, snap, first);
+  write(dir + "/sim/frames.bin", bin);
+  refused(dir, "frames.bin", "snapshot[1]: at t = ");
+}

@@ -339,8 +339,17 @@ SimulationFiles read_simulation_files(const std::string& dir, const Model& m) {
   if (rec.steps != m.steps)
     fail(run_path, steps ? static_cast<int>(steps.node()->source().begin.line) : 0, steps ? 1 : 0, "run.steps",
          std::to_string(rec.steps) + ", the scene's run takes " + std::to_string(m.steps) + " steps (" + kRemake + ")");
-  rec.wall_time_s = run["run"]["wall_time_s"].value_or(0.0);
-  rec.min_dropper_force_N = run["run"]["min_dropper_force_N"].value_or(0.0);
+  // the run facts shown in the report: finite numbers
+  auto fact = [&](const char* key) {
+    const toml::node_view<toml::node> v = run["run"][key];
+    const double x = v.value_or(0.0);
+    if (!std::isfinite(x))
+      fail(run_path, static_cast<int>(v.node()->source().begin.line), 1, std::string("run.") + key,
+           "not a finite number (" + std::string(kRemake) + ")");
+    return x;
+  };
+  rec.wall_time_s = fact("wall_time_s");
+  rec.min_dropper_force_N = fact("min_dropper_force_N");
 
   // the samples the run records: t_k = k * interval, every record_every steps
   const std::size_t samples = static_cast<std::size_t>(m.steps / m.record_every) + 1;

@@ -17,6 +17,7 @@
 
 #include "../model/fe_catenary.h"
 #include "../model/string_modal.h"
+#include "../scene/toml_file.h"
 #include "wirewave/error.h"
 #include "wirewave/output.h"
 #include "wirewave/render.h"
@@ -303,14 +304,7 @@ void read_wire_shapes(const std::string& path, const Model& m, const std::vector
 SimulationFiles read_simulation_files(const std::string& dir, const Model& m) {
   // run.toml: the scene it was made from must be this one, value for value
   const std::string run_path = dir + "/run.toml";
-  toml::table run;
-  try {
-    run = toml::parse_file(run_path);
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    throw scene_error({run_path, static_cast<int>(b.line), static_cast<int>(b.column)}, "run.toml",
-                      std::string(e.description()) + " (expected the run.toml `wirewave simulate` writes)");
-  }
+  const toml::table run = parse_toml_file(run_path, "run.toml");
   const toml::table* made_from = run["scene"].as_table();
   if (!made_from) fail(run_path, 0, 0, "scene", "table missing (expected every resolved scene value)");
   std::vector<SceneProblem> mismatch;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "spec.h"
+#include "toml_file.h"
 #include "validate.h"
 #include "wirewave/scene.h"
 
@@ -743,8 +744,13 @@ void Loader::fill_missing() {
   }
 }
 
-// the file's size and nesting, before the parser sees it
-bool Loader::within_limits(const std::string& text) {
+// a TOML file's size and nesting, before the parser sees it: false with the problem when it is
+// beyond them (`total_bytes` the file's size, or kUnknownSize; `what` names the file in messages)
+bool text_within_limits(const std::string& text, const std::string& file_, std::uintmax_t total_bytes_,
+                        const std::string& what, std::vector<SceneProblem>& problems) {
+  auto problem = [&](SourceLoc loc, const std::string& key, const std::string& msg) {
+    problems.push_back({std::move(loc), key, msg});
+  };
   const std::uintmax_t size = std::max<std::uintmax_t>(total_bytes_, text.size());
   if (size > spec::kMaxSceneBytes) {
     // located at the first byte past the limit
@@ -756,14 +762,35 @@ bool Loader::within_limits(const std::string& text) {
     const std::string how_big =
         total_bytes_ == kUnknownSize ? "is longer" : "has " + std::to_string(size) + " bytes, more";
     problem({file_, line, column_of(text, line_start, limit)}, "(file)",
-            "the scene file " + how_big + " than a scene may have (at most " + std::to_string(limit) +
-                " bytes = 4 MiB; real scenes have a few KB)");
+            "the " + what + " file " + how_big + " than a " + what + " may have (at most " + std::to_string(limit) +
+                " bytes = 4 MiB; real ones have a few KB)");
     return false;
   }
   NestingScan scan(text);
   if (scan.too_deep()) {
     problem({file_, scan.line(), scan.column()}, "(nesting)", too_deep_message());
     return false;
+  }
+  return true;
+}
+
+bool Loader::within_limits(const std::string& text) {
+  return text_within_limits(text, file_, total_bytes_, "scene", problems_);
+}
+
+// a file's first kMaxSceneBytes + 1 bytes (enough to refuse a larger one, or an endless stream)
+// and its size when it is larger (kUnknownSize when it cannot be told); false if unreadable
+bool read_bounded(const std::string& path, std::string& text, std::uintmax_t& total) {
+  std::error_code ec;
+  std::ifstream in(path, std::ios::binary);
+  if (!in || std::filesystem::is_directory(path, ec)) return false;
+  text.assign(spec::kMaxSceneBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  total = 0;
+  if (text.size() > spec::kMaxSceneBytes) {
+    total = std::filesystem::file_size(path, ec);
+    if (ec || total <= spec::kMaxSceneBytes) total = kUnknownSize;
   }
   return true;
 }
@@ -845,20 +872,26 @@ SceneDesc load_scene_text(const std::string& text, const std::string& path, cons
 }
 
 SceneDesc load_scene(const std::string& path, const std::vector<Override>& overrides) {
-  std::error_code ec;
-  std::ifstream in(path, std::ios::binary);
-  if (!in || std::filesystem::is_directory(path, ec))
-    throw SceneError({{{path, 0, 0}, "(file)", "cannot open the scene file (give a readable TOML file)"}});
-  // at most one byte more than a scene may have: enough to refuse a larger file, or an endless stream
-  std::string text(spec::kMaxSceneBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<std::size_t>(in.gcount()));
+  std::string text;
   std::uintmax_t total = 0;
-  if (text.size() > spec::kMaxSceneBytes) {
-    total = std::filesystem::file_size(path, ec);
-    if (ec || total <= spec::kMaxSceneBytes) total = kUnknownSize;
-  }
+  if (!read_bounded(path, text, total))
+    throw SceneError({{{path, 0, 0}, "(file)", "cannot open the scene file (give a readable TOML file)"}});
   return Loader(path, total).run(text, overrides);
+}
+
+toml::table parse_toml_file(const std::string& path, const std::string& what) {
+  std::string text;
+  std::uintmax_t total = 0;
+  if (!read_bounded(path, text, total))
+    throw SceneError({{{path, 0, 0}, "(file)", "cannot open the " + what + " file (give a readable TOML file)"}});
+  std::vector<SceneProblem> problems;
+  if (!text_within_limits(text, path, total, what, problems)) throw SceneError(problems);
+  try {
+    return toml::parse(std::string_view(text), std::string_view(path));
+  } catch (const toml::parse_error& e) {
+    throw scene_error({path, static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column)},
+                      "(syntax)", std::string(e.description()) + " (the " + what + " file must be valid TOML)");
+  }
 }
 
 }  // namespace wirewave

@@ -304,7 +304,7 @@ void read_wire_shapes(const std::string& path, const Model& m, const std::vector
 SimulationFiles read_simulation_files(const std::string& dir, const Model& m) {
   // run.toml: the scene it was made from must be this one, value for value
   const std::string run_path = dir + "/run.toml";
-  const toml::table run = parse_toml_file(run_path, "run.toml");
+  toml::table run = parse_toml_file(run_path, "run.toml");
   const toml::table* made_from = run["scene"].as_table();
   if (!made_from) fail(run_path, 0, 0, "scene", "table missing (expected every resolved scene value)");
   std::vector<SceneProblem> mismatch;

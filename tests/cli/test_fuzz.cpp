@@ -189,14 +189,17 @@ TEST_CASE("fuzz: mutated scenes and studies end cleanly, exit 0 or 2, every prob
   std::vector<std::pair<std::string, bool>> seeds;  // text, is a study
   for (const auto& e : fs::directory_iterator(std::string(WIREWAVE_SOURCE_DIR) + "/scenes"))
     if (e.path().extension() == ".toml") seeds.emplace_back(wwtest::read_file(e.path().string()), false);
+  // WIREWAVE_FUZZ_SCENES_ONLY=1: scenes alone (an older binary has no `sweep --check`)
+  const char* scenes_only = std::getenv("WIREWAVE_FUZZ_SCENES_ONLY");
   for (const auto& e : fs::directory_iterator(std::string(WIREWAVE_SOURCE_DIR) + "/scenes/studies")) {
+    if (scenes_only && *scenes_only == '1') break;
     std::string t = wwtest::read_file(e.path().string());
     for (std::size_t p = t.find("scene = \""); p != std::string::npos; p = t.find("scene = \"", p + 1))
       if (t.compare(p + 9, 1, "/") != 0) t.insert(p + 9, std::string(WIREWAVE_SOURCE_DIR) + "/scenes/studies/");
     seeds.emplace_back(t, true);
   }
   std::sort(seeds.begin(), seeds.end());
-  REQUIRE(seeds.size() >= 10);
+  REQUIRE(seeds.size() >= 8);
 
   // a previous output that every refused simulate must leave as it was
   const std::string out = dir + "/out";

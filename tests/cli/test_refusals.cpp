@@ -96,3 +96,18 @@ TEST_CASE("run cost: a contact spring the time step cannot follow is refused, a 
   CHECK(r.code == 0);
   CHECK(r.out.find("warning") == std::string::npos);
 }
+
+TEST_CASE("run cost: a video without ffmpeg is refused before the run (exit 2), PNG frames need none", "[cost]") {
+  const std::string dir = wwtest::temp_dir("no-ffmpeg");
+  const std::string scene = "'" + wwtest::scene_path("en50318_2002_250.toml") + "'";
+  const std::string short_run = " --set 'run.model=\"stiffness\"' --set run.end_m=300 --set analysis.window_start_m=240 "
+                                "--set analysis.window_end_m=300 --width 160 --height 96 -q";
+  // a PATH without ffmpeg (wirewave itself is started by its full path)
+  auto r = run_cli("render " + scene + " --format mp4 -o '" + dir + "/video'" + short_run, "", "PATH=/nonexistent");
+  CHECK(r.code == 2);
+  CHECK(r.err.find("--format: error: --format: ffmpeg is not installed") == 0);
+  CHECK_FALSE(fs::exists(dir + "/video"));
+  r = run_cli("render " + scene + " --format png -o '" + dir + "/frames'" + short_run, "", "PATH=/nonexistent");
+  CHECK(r.code == 0);
+  CHECK(fs::exists(dir + "/frames/frame_00000.png"));
+}

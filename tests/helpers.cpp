@@ -52,7 +52,9 @@ bool is_problem_line(const std::string& l, bool bare_file) {
   if (err == std::string::npos) return false;
   const std::string where = l.substr(0, err), rest = l.substr(err + 9);
   const auto colon = rest.find(": ");
-  if (colon == std::string::npos || colon == 0 || rest.substr(0, colon).find(' ') != std::string::npos) return false;
+  // the key: no space, but for a shortened long one ("aaa... (N bytes)")
+  const std::string key = rest.substr(0, colon == std::string::npos ? 0 : colon);
+  if (key.empty() || (key.find(' ') != std::string::npos && key.find("... (") == std::string::npos)) return false;
   // a command-line option or value: "--set", "--output", "--fps" ...
   if (where.size() > 2 && where.compare(0, 2, "--") == 0 && where.find_first_of(": ") == std::string::npos) return true;
   // FILE:LINE:COL with numeric LINE >= 1 and COL

@@ -2,6 +2,7 @@
 // Parameter studies: a base scene, the scene keys to vary and their values, expanded into a
 // fixed list of cases (a full grid, or one parameter at a time around the base), run on
 // several processes or in shards, and collected into results.csv and a study report.
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -36,18 +37,33 @@ struct StudyCase {
   std::vector<std::string> sets;   ///< the study's base overrides, then this case's, KEY=VALUE
 };
 
-/// Read a study file (throws SceneError naming file, line and key).
-Study load_study(const std::string& path);
+/// The default limit on the number of cases of a study (`sweep --max-cases` lifts it): far above
+/// the bundled studies (8 to 15 cases), and 3.5 hours of `fe` cases (48 a minute) on one 2-core
+/// machine: a bigger study is meant, not a typing slip, and says so with the option.
+constexpr std::int64_t kDefaultMaxCases = 10000;
 
-/// Whether a TOML file is a study (it has a top-level `scene` key or `[[vary]]` tables).
+/// The largest case limit there can be: case numbers are `int`.
+constexpr std::int64_t kMaxCasesCeiling = 2147483647;
+
+/// Read a study file (throws SceneError naming file, line and key); a range COUNT above
+/// `max_cases` is refused at once, before its values are made.
+Study load_study(const std::string& path, std::int64_t max_cases = kDefaultMaxCases);
+
+/// Whether a TOML file is a study (it has a top-level `scene` key or `[[vary]]` tables). A file
+/// that is not valid TOML is a SceneError at the syntax error's line and column, study or not.
 bool is_study_file(const std::string& path);
 
 /// A study of one scene: no parameters yet (add them with add_vary).
 Study study_of_scene(const std::string& scene_path, const std::vector<std::string>& sets);
 
 /// Add a parameter from `KEY=START:STOP:COUNT` (COUNT evenly spaced values) or `KEY=[v1, v2]`
-/// (throws SceneError located at "--vary").
-void add_vary(Study& study, const std::string& arg);
+/// (throws SceneError located at "--vary"; a COUNT above `max_cases` is refused).
+void add_vary(Study& study, const std::string& arg, std::int64_t max_cases = kDefaultMaxCases);
+
+/// The number of cases of a study, counted with overflow checks (grid: the product of the value
+/// counts; one at a time: 1 + their sum). More than `max_cases` is a SceneError that gives the
+/// count and how to lift the limit.
+std::int64_t count_cases(const Study& study, std::int64_t max_cases);
 
 /// Check every parameter against the scene's keys before anything runs: an unknown key, a value
 /// of the wrong type or out of range is a SceneError located where the parameter was given.
@@ -56,8 +72,11 @@ void add_vary(Study& study, const std::string& arg);
 void check_study(Study& study);
 
 /// The cases in their fixed order: grid with the first parameter varying slowest; one at a
-/// time: the base case, then each parameter's values in turn.
+/// time: the base case, then each parameter's values in turn. Count them first (count_cases).
 std::vector<StudyCase> expand_cases(const Study& study);
+
+/// Case `index` of the fixed order alone (0 <= index < the case count), as expand_cases makes it.
+StudyCase study_case(const Study& study, int index);
 
 /// Which cases a shard runs: case c belongs to shard (c mod count) + 1, shards numbered 1..count.
 std::vector<StudyCase> shard_cases(const std::vector<StudyCase>& cases, int shard, int count);
@@ -65,7 +84,9 @@ std::vector<StudyCase> shard_cases(const std::vector<StudyCase>& cases, int shar
 /// The study as TOML text with its cases: written beside the results, read back by sweep-merge.
 std::string study_toml(const Study& study, int case_count, int shard, int shard_count);
 
-/// Read back what study_toml wrote (throws SceneError).
+/// Read back what study_toml wrote, checking every key's presence, type and range, the shard
+/// (1 <= index <= count) and that the case count is the one the [[vary]] values give (throws
+/// SceneError at the key's line and column).
 Study read_study_toml(const std::string& path, int* case_count, int* shard, int* shard_count);
 
 /// What one case produced: a row of results.csv (without the case columns) or a failure.
@@ -80,17 +101,26 @@ struct CaseResult {
 /// i every statistic of metrics.json as p{i}_<name> and p{i}_quality (pass or fail).
 std::vector<std::string> results_header(const Study& study);
 
+/// The default per-case time limit in seconds (`sweep --case-timeout` changes it): an hour, over
+/// a thousand times the slowest bundled case (about 2.5 s with its report), so only a case that
+/// hangs or was given a scene orders of magnitude larger reaches it.
+constexpr double kDefaultCaseTimeout_s = 3600.0;
 
 /// Options of a study run.
 struct StudyRun {
   int jobs = 1;               ///< worker processes
   bool case_reports = true;   ///< write the full report of every case under cases/
+  /// A case still running after this many seconds is stopped (its worker killed) and recorded
+  /// as failed; 0: no limit.
+  double case_timeout_s = kDefaultCaseTimeout_s;
   /// Called after each finished case with the number done, failed and the total.
   std::function<void(int done, int failed, int total)> progress;
 };
 
 /// Run `cases` of `study` with `run.jobs` worker processes, one case per process, writing case
-/// reports under `dir`/cases/; returns the results in case order.
+/// reports under `dir`/cases/; returns the results in case order. Workers die with the caller
+/// (even when it is killed hard); on SIGINT/SIGTERM every running worker is killed and reaped
+/// and Interrupted is thrown.
 std::vector<CaseResult> run_study(const Study& study, const std::vector<StudyCase>& cases, const std::string& dir,
                                   const StudyRun& run);
 
@@ -100,6 +130,8 @@ struct ResultRow {
   bool ok = false;
   std::string message;
   std::vector<std::string> cells;  ///< every column, as text
+  int line = 0;                    ///< its line in the file read (0: not read from a file)
+  std::vector<int> columns;        ///< the 1-based column where each cell starts in that line
 };
 
 /// The rows of results.csv for cases and their results (same order): the varied values (the
@@ -110,8 +142,28 @@ std::vector<ResultRow> result_rows(const Study& study, const std::vector<StudyCa
 /// results.csv text: the header, then the rows as given (cells quoted only where they must be).
 std::string results_csv(const std::vector<std::string>& header, const std::vector<ResultRow>& rows);
 
-/// Read results.csv (throws SceneError naming the file and line).
-std::vector<ResultRow> read_results_csv(const std::string& path, std::vector<std::string>* header);
+/// Read results.csv: every row as many cells as the header, quotes closed, the case a whole
+/// number, the status ok or failed (throws SceneError naming the file, line and column). The
+/// header's cells go to `header`, and the columns where they start to `header_columns` if given.
+std::vector<ResultRow> read_results_csv(const std::string& path, std::vector<std::string>* header,
+                                        std::vector<int>* header_columns = nullptr);
+
+/// The shares of one study, read back and checked, in case order.
+struct MergedStudy {
+  Study study;
+  int case_count = 0;
+  std::vector<std::string> header;
+  std::vector<ResultRow> rows;
+  std::vector<std::string> share_dirs;  ///< the folder of share k at k - 1 (case c is in share c mod N + 1)
+};
+
+/// Read the output folders of the shares of a study (sweep-merge) and check all of them before
+/// anything is merged: each study.toml (read_study_toml), each results.csv against its own
+/// study (the header its [[vary]] keys and pantographs give, every case of the share once and no
+/// other, each row's varied values those of its case, metric cells numbers where the case is ok
+/// and empty where it failed), and the folders the shares of one study, each once. Throws
+/// SceneError naming the file, and the line and column where they apply.
+MergedStudy read_shares(const std::vector<std::string>& dirs);
 
 /// Write the study report (index.html and its figures) into an existing folder, from the study
 /// and its results.csv rows; case reports are linked where `dir`/cases/case_NNNN exists.

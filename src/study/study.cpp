@@ -4,12 +4,18 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
+#include "../io/csv.h"
+#include "wirewave/metrics.h"
 #include "wirewave/output.h"
 #include "wirewave/scene.h"
 
@@ -47,16 +53,28 @@ std::string toml_text(const toml::node& n) {
 }
 
 // START:STOP:COUNT as COUNT evenly spaced values; whole numbers are written without a point,
-// so they suit integer keys too
-std::vector<std::string> range_values(const std::string& spec, const SourceLoc& loc, const std::string& key) {
+// so they suit integer keys too. COUNT is checked against the case limit before any value is made.
+std::vector<std::string> range_values(const std::string& spec, const SourceLoc& loc, const std::string& key,
+                                      std::int64_t max_cases) {
+  // three fields: two finite numbers and a whole count
+  const auto c1 = spec.find(':'), c2 = c1 == std::string::npos ? c1 : spec.find(':', c1 + 1);
   double a = 0, b = 0;
-  int n = 0;
-  char tail = 0;
-  if (std::sscanf(spec.c_str(), "%lf:%lf:%d%c", &a, &b, &n, &tail) != 3 || n < 1 || (n == 1 && a != b))
+  std::int64_t n = 0;
+  const std::string count = c2 == std::string::npos ? "" : spec.substr(c2 + 1);
+  const bool fields = c2 != std::string::npos && parse_number(spec.substr(0, c1), &a) &&
+                      parse_number(spec.substr(c1 + 1, c2 - c1 - 1), &b) && std::isfinite(a) && std::isfinite(b);
+  const bool huge = fields && !count.empty() && std::all_of(count.begin(), count.end(), ::isdigit) && count[0] != '0' &&
+                    !parse_whole_number(count, max_cases, &n);
+  if (huge)
+    fail(loc, key,
+         "COUNT " + count + " is more than the limit of " + std::to_string(max_cases) +
+             " cases (give fewer values, or raise the limit with --max-cases)");
+  if (!fields || !parse_whole_number(count, max_cases, &n) || n < 1 || (n == 1 && a != b))
     fail(loc, key, "'" + spec + "' is not a range (write START:STOP:COUNT, e.g. 90:150:4, COUNT >= 2)");
+  // the values, each computed from its index (never accumulated)
   std::vector<std::string> out;
-  for (int i = 0; i < n; ++i) {
-    const double v = n == 1 ? a : a + (b - a) * i / (n - 1);
+  for (std::int64_t i = 0; i < n; ++i) {
+    const double v = n == 1 ? a : a + (b - a) * static_cast<double>(i) / static_cast<double>(n - 1);
     char buf[40];
     if (std::abs(v - std::round(v)) < 1e-9 * std::max(1.0, std::abs(v)) && std::abs(v) < 1e15)
       std::snprintf(buf, sizeof buf, "%.0f", std::round(v));
@@ -65,6 +83,18 @@ std::vector<std::string> range_values(const std::string& spec, const SourceLoc& 
     out.push_back(buf);
   }
   return out;
+}
+
+// the case count without overflow: false when it does not fit in 64 bits
+bool case_count(const Study& st, std::uint64_t* out) {
+  std::uint64_t n = 1;  // grid: the empty product; one at a time: the base case
+  for (const auto& p : st.parameters) {
+    const std::uint64_t k = p.values.size();
+    if (st.design == "one_at_a_time" ? __builtin_add_overflow(n, k, &n) : __builtin_mul_overflow(n, k, &n))
+      return false;
+  }
+  *out = n;
+  return true;
 }
 
 std::string directory_of(const std::string& path) {
@@ -80,15 +110,18 @@ std::vector<Override> overrides_of(const std::vector<std::string>& sets) {
 }  // namespace
 
 bool is_study_file(const std::string& path) {
+  // a file that cannot be read is the scene loader's to report; a syntax error is reported here,
+  // where it is found, study or scene
+  if (!std::ifstream(path)) return false;
   try {
     const toml::table t = toml::parse_file(path);
     return t.contains("vary") || t.contains("scene");
-  } catch (const toml::parse_error&) {
-    return false;  // the scene loader reports the syntax error
+  } catch (const toml::parse_error& e) {
+    fail(loc_of(path, e.source()), "(syntax)", std::string(e.description()) + " (the file must be valid TOML)");
   }
 }
 
-Study load_study(const std::string& path) {
+Study load_study(const std::string& path, std::int64_t max_cases) {
   toml::table t;
   try {
     t = toml::parse_file(path);
@@ -172,7 +205,7 @@ Study load_study(const std::string& path) {
           continue;
         }
         try {
-          p.values = range_values(*text, loc_of(path, range->source()), where + ".range");
+          p.values = range_values(*text, loc_of(path, range->source()), where + ".range", max_cases);
         } catch (const SceneError& e) {
           problems.insert(problems.end(), e.problems().begin(), e.problems().end());
           continue;
@@ -193,7 +226,7 @@ Study study_of_scene(const std::string& scene_path, const std::vector<std::strin
   return st;
 }
 
-void add_vary(Study& st, const std::string& arg) {
+void add_vary(Study& st, const std::string& arg, std::int64_t max_cases) {
   const SourceLoc here{"--vary", 0, 0};
   const auto eq = arg.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -212,7 +245,7 @@ void add_vary(Study& st, const std::string& arg) {
     for (const auto& el : *t["v"].as_array()) p.values.push_back(toml_text(el));
     if (p.values.empty()) fail(here, p.key, "an empty list of values (give at least one)");
   } else {
-    p.values = range_values(rhs, here, p.key);
+    p.values = range_values(rhs, here, p.key, max_cases);
   }
   st.parameters.push_back(std::move(p));
 }
@@ -247,40 +280,60 @@ void check_study(Study& st) {
   if (!problems.empty()) throw SceneError(problems);
 }
 
-std::vector<StudyCase> expand_cases(const Study& st) {
-  std::vector<StudyCase> out;
+std::int64_t count_cases(const Study& st, std::int64_t max_cases) {
+  std::uint64_t n = 0;
+  const bool fits = case_count(st, &n);
+  if (fits && n <= static_cast<std::uint64_t>(max_cases)) return static_cast<std::int64_t>(n);
+  // refused: the count, and how it comes about
+  std::string how;
+  for (const auto& p : st.parameters)
+    how += (how.empty() ? "" : st.design == "grid" ? " x " : " + ") + std::to_string(p.values.size());
+  if (st.design == "one_at_a_time") how = "1 + " + how;
+  char total[64];
+  if (fits)
+    std::snprintf(total, sizeof total, "%llu", static_cast<unsigned long long>(n));
+  else
+    std::snprintf(total, sizeof total, "more than 18446744073709551615");
+  throw scene_error({st.source_path, 0, 0}, "vary",
+                    std::string("the study has ") + total + " cases (" + how + "), more than the limit of " +
+                        std::to_string(max_cases) +
+                        " (vary fewer values, split the study, or raise the limit with --max-cases N)");
+}
+
+StudyCase study_case(const Study& st, int index) {
   const std::size_t np = st.parameters.size();
-  auto make = [&](const std::vector<int>& level) {
-    StudyCase c;
-    c.index = static_cast<int>(out.size());
-    c.level = level;
-    c.sets = st.sets;
-    for (std::size_t p = 0; p < np; ++p)
-      if (level[p] >= 0) c.sets.push_back(st.parameters[p].key + "=" + st.parameters[p].values[level[p]]);
-    out.push_back(std::move(c));
-  };
+  StudyCase c;
+  c.index = index;
+  c.level.assign(np, -1);
   if (st.design == "one_at_a_time") {
-    make(std::vector<int>(np, -1));
-    for (std::size_t p = 0; p < np; ++p)
-      for (std::size_t j = 0; j < st.parameters[p].values.size(); ++j) {
-        std::vector<int> level(np, -1);
-        level[p] = static_cast<int>(j);
-        make(level);
+    // the base case, then each parameter's values in turn
+    std::size_t rest = static_cast<std::size_t>(index);
+    for (std::size_t p = 0; p < np && rest > 0; ++p) {
+      if (rest <= st.parameters[p].values.size()) {
+        c.level[p] = static_cast<int>(rest - 1);
+        break;
       }
-    return out;
-  }
-  // grid: mixed radix, the last parameter fastest
-  std::size_t total = 1;
-  for (const auto& p : st.parameters) total *= p.values.size();
-  for (std::size_t c = 0; c < total; ++c) {
-    std::vector<int> level(np);
-    std::size_t rest = c;
+      rest -= st.parameters[p].values.size();
+    }
+  } else {
+    // grid: mixed radix, the last parameter fastest
+    std::size_t rest = static_cast<std::size_t>(index);
     for (std::size_t p = np; p-- > 0;) {
-      level[p] = static_cast<int>(rest % st.parameters[p].values.size());
+      c.level[p] = static_cast<int>(rest % st.parameters[p].values.size());
       rest /= st.parameters[p].values.size();
     }
-    make(level);
   }
+  c.sets = st.sets;
+  for (std::size_t p = 0; p < np; ++p)
+    if (c.level[p] >= 0) c.sets.push_back(st.parameters[p].key + "=" + st.parameters[p].values[c.level[p]]);
+  return c;
+}
+
+std::vector<StudyCase> expand_cases(const Study& st) {
+  const std::int64_t n = count_cases(st, kMaxCasesCeiling);
+  std::vector<StudyCase> out;
+  out.reserve(static_cast<std::size_t>(n));
+  for (std::int64_t c = 0; c < n; ++c) out.push_back(study_case(st, static_cast<int>(c)));
   return out;
 }
 
@@ -307,7 +360,57 @@ std::string study_toml(const Study& st, int case_count, int shard, int shard_cou
   return o.str();
 }
 
-Study read_study_toml(const std::string& path, int* case_count, int* shard, int* shard_count) {
+namespace {
+// study.toml read strictly: every key present, of its type and in range, nothing else, each
+// problem at its key's line
+struct ShareToml {
+  const std::string& path;
+
+  [[noreturn]] void bad(const toml::node* n, const std::string& key, const std::string& what) const {
+    fail(n ? loc_of(path, n->source()) : SourceLoc{path, 0, 0}, key,
+         what + " (expected the study.toml `wirewave sweep` writes)");
+  }
+  void only(const toml::table& t, const std::set<std::string>& known, const std::string& prefix) const {
+    for (auto&& [k, node] : t)
+      if (!known.count(std::string(k.str()))) bad(&node, prefix + std::string(k.str()), "unknown key");
+  }
+  const toml::node& need(const toml::table& t, const char* key, const std::string& dotted) const {
+    const toml::node* n = t.get(key);
+    if (!n) bad(&t, dotted, "missing");
+    return *n;
+  }
+  std::string text(const toml::table& t, const char* key, const std::string& dotted) const {
+    const toml::node& n = need(t, key, dotted);
+    if (!n.is_string()) bad(&n, dotted, "not a string");
+    return *n.value<std::string>();
+  }
+  std::int64_t integer(const toml::table& t, const char* key, const std::string& dotted, std::int64_t lo,
+                       std::int64_t hi) const {
+    const toml::node& n = need(t, key, dotted);
+    if (!n.is_integer()) bad(&n, dotted, "not a whole number");
+    const std::int64_t v = *n.value<std::int64_t>();
+    if (v < lo || v > hi)
+      bad(&n, dotted,
+          std::to_string(v) + " is out of range (" + std::to_string(lo) + " to " + std::to_string(hi) + ")");
+    return v;
+  }
+  std::vector<std::string> texts(const toml::table& t, const char* key, const std::string& dotted,
+                                 bool non_empty) const {
+    const toml::node& n = need(t, key, dotted);
+    const toml::array* a = n.as_array();
+    if (!a) bad(&n, dotted, "not an array of strings");
+    if (non_empty && a->empty()) bad(&n, dotted, "empty");
+    std::vector<std::string> out;
+    for (const auto& el : *a) {
+      if (!el.is_string()) bad(&el, dotted, "an element that is not a string");
+      out.push_back(*el.value<std::string>());
+    }
+    return out;
+  }
+};
+}  // namespace
+
+Study read_study_toml(const std::string& path, int* case_count_out, int* shard, int* shard_count) {
   toml::table t;
   try {
     t = toml::parse_file(path);
@@ -315,32 +418,196 @@ Study read_study_toml(const std::string& path, int* case_count, int* shard, int*
     fail(loc_of(path, e.source()), "study.toml",
          std::string(e.description()) + " (expected the study.toml `wirewave sweep` writes)");
   }
+  const ShareToml r{path};
+  // the study
+  r.only(t,
+         {"schema_version", "name", "description", "source", "scene", "design", "pantographs", "set", "cases", "shard",
+          "vary"},
+         "");
+  if (r.integer(t, "schema_version", "schema_version", 0, INT64_MAX) != 1)
+    r.bad(t.get("schema_version"), "schema_version", "not 1, the schema this wirewave reads");
   Study st;
-  st.name = t["name"].value_or(std::string());
-  st.description = t["description"].value_or(std::string());
-  st.source_path = t["source"].value_or(std::string());
-  st.scene_path = t["scene"].value_or(std::string());
-  st.design = t["design"].value_or(std::string("grid"));
-  st.pantographs = t["pantographs"].value_or(1);
-  if (const auto* a = t["set"].as_array())
-    for (const auto& el : *a) st.sets.push_back(el.value_or(std::string()));
-  *case_count = t["cases"].value_or(-1);
-  *shard = t["shard"]["index"].value_or(1);
-  *shard_count = t["shard"]["count"].value_or(1);
-  if (*case_count < 0 || st.scene_path.empty())
-    fail({path, 0, 0}, "cases", "missing (expected the study.toml `wirewave sweep` writes)");
-  if (const auto* vary = t["vary"].as_array())
-    for (const auto& el : *vary) {
-      const toml::table& v = *el.as_table();
-      StudyParameter p;
-      p.key = v["key"].value_or(std::string());
-      p.base_value = v["base"].value_or(std::string());
-      p.loc = loc_of(path, v.source());
-      if (const auto* a = v["values"].as_array())
-        for (const auto& x : *a) p.values.push_back(x.value_or(std::string()));
-      st.parameters.push_back(std::move(p));
-    }
+  st.name = r.text(t, "name", "name");
+  st.description = r.text(t, "description", "description");
+  st.source_path = r.text(t, "source", "source");
+  st.scene_path = r.text(t, "scene", "scene");
+  if (st.scene_path.empty()) r.bad(t.get("scene"), "scene", "empty");
+  st.design = r.text(t, "design", "design");
+  if (st.design != "grid" && st.design != "one_at_a_time")
+    r.bad(t.get("design"), "design", "\"" + st.design + "\" is not a design (grid or one_at_a_time)");
+  st.pantographs = static_cast<int>(r.integer(t, "pantographs", "pantographs", 1, 1000));
+  st.sets = r.texts(t, "set", "set", false);
+  const std::int64_t cases = r.integer(t, "cases", "cases", 0, kMaxCasesCeiling);
+  // its share
+  const toml::node& sh = r.need(t, "shard", "shard");
+  if (!sh.is_table()) r.bad(&sh, "shard", "not a table (write [shard] with index and count)");
+  const toml::table& shard_table = *sh.as_table();
+  r.only(shard_table, {"index", "count"}, "shard.");
+  const std::int64_t count = r.integer(shard_table, "count", "shard.count", 1, kMaxCasesCeiling);
+  const std::int64_t index = r.integer(shard_table, "index", "shard.index", 1, kMaxCasesCeiling);
+  if (index > count)
+    r.bad(shard_table.get("index"), "shard.index",
+          "share " + std::to_string(index) + " of " + std::to_string(count) + " does not exist (1 to shard.count)");
+  // the varied parameters
+  const toml::node& vary = r.need(t, "vary", "vary");
+  const toml::array* tables = vary.as_array();
+  if (!tables || tables->empty() || !tables->is_array_of_tables())
+    r.bad(&vary, "vary", "not [[vary]] tables (one per varied parameter, at least one)");
+  std::set<std::string> keys;
+  for (std::size_t i = 0; i < tables->size(); ++i) {
+    const toml::table& v = *(*tables)[i].as_table();
+    const std::string where = "vary[" + std::to_string(i) + "].";
+    r.only(v, {"key", "base", "values"}, where);
+    StudyParameter p;
+    p.key = r.text(v, "key", where + "key");
+    if (p.key.empty() || !keys.insert(p.key).second)
+      r.bad(v.get("key"), where + "key", p.key.empty() ? "empty" : "\"" + p.key + "\" varied twice");
+    p.base_value = r.text(v, "base", where + "base");
+    p.values = r.texts(v, "values", where + "values", true);
+    p.loc = loc_of(path, v.source());
+    st.parameters.push_back(std::move(p));
+  }
+  // the case count must be the one the values give
+  std::uint64_t expected = 0;
+  if (!case_count(st, &expected) || expected != static_cast<std::uint64_t>(cases))
+    r.bad(t.get("cases"), "cases",
+          std::to_string(cases) + ", but the [[vary]] values give " +
+              (case_count(st, &expected) ? std::to_string(expected) : std::string("more than 2^64")) + " cases (" +
+              st.design + ")");
+  *case_count_out = static_cast<int>(cases);
+  *shard = static_cast<int>(index);
+  *shard_count = static_cast<int>(count);
   return st;
+}
+
+namespace {
+// one share's results.csv against its own study: the header, and every case of the share once
+void check_share_results(const Study& st, int cases, int shard, int shards, const std::string& path,
+                         const std::vector<std::string>& header, const std::vector<int>& header_columns,
+                         const std::vector<ResultRow>& rows) {
+  // the header: the study's parameters and pantographs, column by column
+  const std::vector<std::string> expected = results_header(st);
+  const std::string why = " (the columns of study.toml: case, status, message, its " +
+                          std::to_string(st.parameters.size()) + " [[vary]] keys, then the statistics of " +
+                          std::to_string(st.pantographs) + " pantograph" + (st.pantographs == 1 ? "" : "s") + ")";
+  for (std::size_t i = 0; i < std::max(header.size(), expected.size()); ++i) {
+    if (i < header.size() && i < expected.size() && header[i] == expected[i]) continue;
+    const int column = i < header.size() ? header_columns[i] : header_columns.back();
+    std::string what;
+    if (i >= header.size())
+      what = std::to_string(header.size()) + " columns, " + std::to_string(expected.size()) + " expected: '" +
+             expected[i] + "' and after are missing";
+    else if (i >= expected.size())
+      what = std::to_string(header.size()) + " columns, " + std::to_string(expected.size()) + " expected: '" +
+             header[i] + "' is one too many";
+    else
+      what = "column " + std::to_string(i + 1) + " is '" + header[i] + "', expected '" + expected[i] + "'";
+    fail({path, 1, column}, "header", what + why);
+  }
+  // each row: a case of this share, once, with its case's values and cells that fit its status
+  const std::size_t np = st.parameters.size();
+  const std::size_t stats = pantograph_statistics().size();
+  std::map<int, int> line_of;
+  for (const ResultRow& row : rows) {
+    auto at = [&](std::size_t cell) { return SourceLoc{path, row.line, row.columns.at(cell)}; };
+    if (row.index >= cases)
+      fail(at(0), "case",
+           "case " + std::to_string(row.index) + " does not exist (the study has " + std::to_string(cases) + " cases" +
+               (cases > 0 ? ", 0 to " + std::to_string(cases - 1) : std::string()) + ")");
+    if (row.index % shards != shard - 1)
+      fail(at(0), "case",
+           "case " + std::to_string(row.index) + " belongs to share " + std::to_string(row.index % shards + 1) +
+               " of " + std::to_string(shards) + ", not to this share " + std::to_string(shard));
+    if (const auto [it, fresh] = line_of.emplace(row.index, row.line); !fresh)
+      fail(at(0), "case",
+           "case " + std::to_string(row.index) + " given twice (lines " + std::to_string(it->second) + " and " +
+               std::to_string(row.line) + ")");
+    const StudyCase c = study_case(st, row.index);
+    for (std::size_t p = 0; p < np; ++p) {
+      const std::string& want = c.level[p] >= 0 ? st.parameters[p].values[c.level[p]] : st.parameters[p].base_value;
+      if (row.cells[3 + p] != want)
+        fail(at(3 + p), st.parameters[p].key,
+             "'" + row.cells[3 + p] + "' in case " + std::to_string(row.index) + ", whose value is '" + want +
+                 "' (study.toml's [[vary]] values and base)");
+    }
+    for (std::size_t j = 3 + np; j < row.cells.size(); ++j) {
+      const std::string& cell = row.cells[j];
+      const bool quality = (j - 3 - np) % (stats + 1) == stats;
+      double v = 0;
+      if (!row.ok && !cell.empty())
+        fail(at(j), header[j], "'" + cell + "' in a failed case (a failed case has empty metric cells)");
+      if (row.ok && quality && cell != "pass" && cell != "fail")
+        fail(at(j), header[j], "'" + cell + "' is not a verdict (pass or fail)");
+      if (row.ok && !quality && !parse_number(cell, &v))
+        fail(at(j), header[j], "'" + cell + "' is not a number (a case that is ok has every statistic)");
+    }
+  }
+  // none of the share's cases missing
+  const std::int64_t first = shard - 1;
+  const std::int64_t want = cases <= first ? 0 : (cases - 1 - first) / shards + 1;
+  if (static_cast<std::int64_t>(rows.size()) < want)
+    for (std::int64_t c = first; c < cases; c += shards)
+      if (!line_of.count(static_cast<int>(c)))
+        fail({path, 0, 0}, "case",
+             "case " + std::to_string(c) + " is missing (share " + std::to_string(shard) + " of " +
+                 std::to_string(shards) + " has " + std::to_string(want) + " cases, the file " +
+                 std::to_string(rows.size()) + ")");
+}
+}  // namespace
+
+MergedStudy read_shares(const std::vector<std::string>& dirs) {
+  namespace fs = std::filesystem;
+  MergedStudy m;
+  std::string reference;  // the first share's study.toml with its shard left out
+  int count = 0;
+  std::map<int, std::string> share_dir;
+  for (const auto& d : dirs) {
+    // the folder and its study
+    const std::string toml_path = d + "/study.toml", csv_path = d + "/results.csv";
+    if (!fs::is_directory(d)) fail({d, 0, 0}, "share", "not a folder (give the output folders of `wirewave sweep`)");
+    if (!fs::is_regular_file(toml_path))
+      fail({toml_path, 0, 0}, "study.toml", "missing (expected the output folder of `wirewave sweep`)");
+    int cases = 0, shard = 0, shards = 0;
+    Study s = read_study_toml(toml_path, &cases, &shard, &shards);
+    const std::string same = study_toml(s, cases, 1, 1);
+    if (reference.empty()) {
+      m.study = s;
+      m.case_count = cases;
+      reference = same;
+      count = shards;
+    } else if (same != reference) {
+      fail({toml_path, 0, 0}, "study",
+           "a share of another study than " + dirs[0] +
+               " (name, source, scene, design, pantographs, set, cases and every "
+               "[[vary]] must be equal)");
+    } else if (shards != count) {
+      fail({toml_path, 0, 0}, "shard.count",
+           "one of " + std::to_string(shards) + " shares, but " + dirs[0] + " is one of " + std::to_string(count));
+    }
+    if (const auto [it, fresh] = share_dir.emplace(shard, d); !fresh)
+      fail({toml_path, 0, 0}, "shard.index",
+           "share " + std::to_string(shard) + " given twice (also " + it->second + ")");
+    // its results, against its own study
+    std::vector<std::string> header;
+    std::vector<int> header_columns;
+    std::vector<ResultRow> rows = read_results_csv(csv_path, &header, &header_columns);
+    check_share_results(s, cases, shard, shards, csv_path, header, header_columns, rows);
+    m.header = header;
+    for (auto& r : rows) m.rows.push_back(std::move(r));
+  }
+  // every share, so every case once
+  if (static_cast<int>(share_dir.size()) != count) {
+    std::string missing;
+    for (int k = 1, listed = 0; k <= count && listed < 5; ++k)
+      if (!share_dir.count(k)) missing += (listed++ ? ", " : "") + std::to_string(k);
+    fail({"sweep-merge", 0, 0}, "shard",
+         "got " + std::to_string(share_dir.size()) + " of " + std::to_string(count) +
+             " shares (give every one; missing: " + missing +
+             (count - static_cast<int>(share_dir.size()) > 5 ? ", ..." : "") + ")");
+  }
+  std::sort(m.rows.begin(), m.rows.end(), [](const ResultRow& x, const ResultRow& y) { return x.index < y.index; });
+  for (const auto& [k, d] : share_dir) m.share_dirs.push_back(d);
+  return m;
 }
 
 }  // namespace wirewave

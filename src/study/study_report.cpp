@@ -29,6 +29,12 @@ bool number(const std::string& s, double* out) {
   return *end == '\0' && std::isfinite(*out);
 }
 
+// a row's cell, empty where the column is absent (the report never reads past a short row)
+const std::string& cell(const ResultRow& r, long c) {
+  static const std::string none;
+  return c >= 0 && static_cast<std::size_t>(c) < r.cells.size() ? r.cells[static_cast<std::size_t>(c)] : none;
+}
+
 std::string fmt(double x, int digits = 4) {
   std::ostringstream o;
   o.precision(digits);
@@ -60,7 +66,7 @@ std::vector<const ResultRow*> rows_of(const Study& st, std::size_t p, const std:
     bool on_line = true;
     if (st.design == "one_at_a_time")
       for (std::size_t q = 0; q < st.parameters.size(); ++q)
-        if (q != p && r.cells[3 + q] != st.parameters[q].base_value) on_line = false;
+        if (q != p && cell(r, static_cast<long>(3 + q)) != st.parameters[q].base_value) on_line = false;
     if (on_line) out.push_back(&r);
   }
   return out;
@@ -92,8 +98,8 @@ std::map<std::string, double> marginal(const std::vector<const ResultRow*>& rows
   std::map<std::string, std::pair<double, int>> acc;
   for (const auto* r : rows) {
     double v = 0;
-    if (!number(r->cells[stat_col], &v)) continue;
-    auto& a = acc[r->cells[param_col]];
+    if (!number(cell(*r, stat_col), &v)) continue;
+    auto& a = acc[cell(*r, param_col)];
     a.first += v;
     a.second += 1;
   }
@@ -103,22 +109,43 @@ std::map<std::string, double> marginal(const std::vector<const ResultRow*>& rows
 }
 }  // namespace
 
-std::vector<ResultRow> read_results_csv(const std::string& path, std::vector<std::string>* header) {
-  std::ifstream in(path);
+std::vector<ResultRow> read_results_csv(const std::string& path, std::vector<std::string>* header,
+                                        std::vector<int>* header_columns) {
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw scene_error({path, 0, 0}, "results.csv", "missing (expected the output folder of `wirewave sweep`)");
+  // one record per line, as results_csv writes them (LF line ends, quotes closed on their line)
+  auto record = [&](const std::string& line, int n, const char* what) {
+    if (!line.empty() && line.back() == '\r')
+      throw scene_error({path, n, static_cast<int>(line.size())}, what,
+                        "a CR LF line end (results.csv has LF line ends, as `wirewave sweep` writes it)");
+    CsvRecord rec = csv_read_record(line);
+    if (!rec.ok) throw scene_error({path, n, rec.problem_column}, what, rec.problem);
+    return rec;
+  };
   std::string line;
-  std::getline(in, line);
-  *header = csv_split(line);
-  if (header->size() < 3 || (*header)[0] != "case")
+  if (!std::getline(in, line)) throw scene_error({path, 1, 1}, "header", "the file is empty (case,status,message,...)");
+  const CsvRecord head = record(line, 1, "header");
+  *header = head.cells;
+  if (header_columns) *header_columns = head.columns;
+  if (header->size() < 3 || (*header)[0] != "case" || (*header)[1] != "status" || (*header)[2] != "message")
     throw scene_error({path, 1, 1}, "header", "not a results.csv header (case,status,message,...)");
   std::vector<ResultRow> rows;
   for (int n = 2; std::getline(in, line); ++n) {
+    CsvRecord rec = record(line, n, "row");
     ResultRow r;
-    r.cells = csv_split(line);
-    double idx = 0;
-    if (r.cells.size() != header->size() || !number(r.cells[0], &idx))
+    r.line = n;
+    r.cells = std::move(rec.cells);
+    r.columns = std::move(rec.columns);
+    if (r.cells.size() != header->size())
       throw scene_error({path, n, 1}, "row", std::to_string(r.cells.size()) + " cells (the header has " +
                                                  std::to_string(header->size()) + ")");
+    // the case number and its status
+    std::int64_t idx = 0;
+    if (!parse_whole_number(r.cells[0], kMaxCasesCeiling, &idx))
+      throw scene_error({path, n, 1}, "case",
+                        "'" + r.cells[0] + "' is not a case number (a whole number 0, 1, 2, ... as sweep writes it)");
+    if (r.cells[1] != "ok" && r.cells[1] != "failed")
+      throw scene_error({path, n, r.columns[1]}, "status", "'" + r.cells[1] + "' is not a status (ok or failed)");
     r.index = static_cast<int>(idx);
     r.ok = r.cells[1] == "ok";
     r.message = r.cells[2];
@@ -158,7 +185,7 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
       double base = 0, n = 0;
       for (const auto& r : rows) {
         double v = 0;
-        if (!r.ok || !number(r.cells[sc], &v)) continue;
+        if (!r.ok || !number(cell(r, sc), &v)) continue;
         if (st.design == "one_at_a_time" && r.index != 0) continue;
         base += v;
         n += 1;
@@ -253,7 +280,7 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
   o << "<th>report</th></tr>\n";
   for (const auto& r : rows) {
     o << "<tr><td class=\"n\">" << r.index << "</td>";
-    for (std::size_t p = 0; p < np; ++p) o << "<td>" << html_escape(r.cells[3 + p]) << "</td>";
+    for (std::size_t p = 0; p < np; ++p) o << "<td>" << html_escape(cell(r, static_cast<long>(3 + p))) << "</td>";
     if (!r.ok) {
       o << "<td colspan=\"" << 6 * st.pantographs << "\" class=\"bad\">failed: " << html_escape(r.message)
         << "</td><td></td></tr>\n";
@@ -264,10 +291,10 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
       for (const char* s : {"mean_force_N", "std_force_N", "max_force_N", "min_force_N", "contact_loss_percent"}) {
         double v = 0;
         const int c = col.of(pre + s);
-        o << "<td class=\"n\">" << (c >= 0 && number(r.cells[c], &v) ? fmt(v) : "") << "</td>";
+        o << "<td class=\"n\">" << (number(cell(r, c), &v) ? fmt(v) : "") << "</td>";
       }
       const int q = col.of(pre + "quality");
-      const bool pass = q >= 0 && r.cells[q] == "pass";
+      const bool pass = cell(r, q) == "pass";
       o << "<td class=\"" << (pass ? "ok\">pass" : "bad\">fail") << "</td>";
     }
     const std::string report = case_dir(r.index) + "/index.html";

@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -11,6 +13,7 @@
 #include <set>
 #include <thread>
 
+#include "../io/csv.h"
 #include "common.h"
 #include "subcommands.h"
 #include "wirewave/error.h"
@@ -23,11 +26,14 @@ namespace fs = std::filesystem;
 
 namespace {
 struct SweepArgs {
-  std::string input, out_dir, shard;
+  std::string input, out_dir, shard, jobs, max_cases, case_timeout;
+  bool has_shard = false, has_jobs = false, has_max_cases = false, has_case_timeout = false;  // given, even empty
   std::vector<std::string> vary, sets;
-  int jobs = 0;
   bool one_at_a_time = false, no_case_reports = false, quiet = false;
 };
+
+// the most worker processes -j takes: more than any machine's cores, fewer than a fork bomb
+constexpr std::int64_t kMaxJobs = 1024;
 
 struct MergeArgs {
   std::vector<std::string> dirs;
@@ -35,41 +41,111 @@ struct MergeArgs {
   bool quiet = false;
 };
 
-// --shard K/N, or a Slurm array task (SLURM_ARRAY_TASK_ID counted from SLURM_ARRAY_TASK_MIN)
-void shard_of(const std::string& arg, int* k, int* n) {
+// a whole number from an option or the environment, strictly: digits only, lo to hi
+std::int64_t whole(const std::string& text, const SourceLoc& where, const std::string& key, std::int64_t lo,
+                   std::int64_t hi, const std::string& allowed) {
+  std::int64_t v = 0;
+  if (!parse_whole_number(text, hi, &v) || v < lo) throw scene_error(where, key, "'" + text + "' " + allowed);
+  return v;
+}
+
+// a Slurm array variable: unset, or a whole number (Slurm's task ids start where --array says)
+bool slurm_variable(const char* name, std::int64_t* out) {
+  const char* v = std::getenv(name);
+  if (!v) return false;
+  *out = whole(v, {"environment", 0, 0}, name, 0, kMaxCasesCeiling,
+               "is not a whole number (digits only, 0 to 2147483647)");
+  return true;
+}
+
+// --shard K/N, or a Slurm array task: SLURM_ARRAY_TASK_ID counted from SLURM_ARRAY_TASK_MIN in
+// steps of SLURM_ARRAY_TASK_STEP (default 1), SLURM_ARRAY_TASK_COUNT shares
+void shard_of(bool given, const std::string& arg, int* k, int* n) {
   *k = *n = 1;
-  if (arg.empty()) {
-    const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
-    const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
-    if (!count || !id) return;
-    const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
-    *n = std::atoi(count);
-    *k = std::atoi(id) - (min ? std::atoi(min) : 0) + 1;
-    if (*n < 1 || *k < 1 || *k > *n)
-      throw scene_error({"SLURM_ARRAY_TASK_ID", 0, 0}, "--shard",
-                         "the Slurm array task " + std::string(id) + " of " + count +
-                             " is not a share (use a contiguous --array, or give --shard K/N)");
+  if (!given) {
+    std::int64_t id = 0, count = 0, min = 0, step = 1, max = 0;
+    const bool has_id = slurm_variable("SLURM_ARRAY_TASK_ID", &id);
+    const bool has_count = slurm_variable("SLURM_ARRAY_TASK_COUNT", &count);
+    const bool has_min = slurm_variable("SLURM_ARRAY_TASK_MIN", &min);
+    const bool has_step = slurm_variable("SLURM_ARRAY_TASK_STEP", &step);
+    const bool has_max = slurm_variable("SLURM_ARRAY_TASK_MAX", &max);
+    if (!has_id && !has_count) return;  // not an array task: the whole study
+    // every variable the share needs: Slurm sets ID, MIN and COUNT in each array task
+    const SourceLoc env{"environment", 0, 0};
+    const std::string fix = " (a Slurm array task has SLURM_ARRAY_TASK_ID, _MIN and _COUNT; or give --shard K/N)";
+    if (!has_id) throw scene_error(env, "SLURM_ARRAY_TASK_ID", "not set, but SLURM_ARRAY_TASK_COUNT is" + fix);
+    if (!has_count) throw scene_error(env, "SLURM_ARRAY_TASK_COUNT", "not set, but SLURM_ARRAY_TASK_ID is" + fix);
+    if (!has_min)
+      throw scene_error(
+          env, "SLURM_ARRAY_TASK_MIN",
+          "not set, so task " + std::to_string(id) + " is no known share (ids start where --array says)" + fix);
+    if (count < 1) throw scene_error(env, "SLURM_ARRAY_TASK_COUNT", "0 tasks (at least 1)");
+    if (has_step && step < 1) throw scene_error(env, "SLURM_ARRAY_TASK_STEP", "0 (at least 1)");
+    // the task's place in MIN, MIN + STEP, ..., which must be the whole array
+    const std::string array = "--array=" + std::to_string(min) + "-" + std::to_string(min + (count - 1) * step) +
+                              (step > 1 ? ":" + std::to_string(step) : "");
+    if (has_max && max != min + (count - 1) * step)
+      throw scene_error(env, "SLURM_ARRAY_TASK_MAX",
+                        std::to_string(max) + ", but " + std::to_string(count) + " tasks from " + std::to_string(min) +
+                            " in steps of " + std::to_string(step) + " end at " +
+                            std::to_string(min + (count - 1) * step) + " (use an evenly spaced --array such as " +
+                            array + ", or give --shard K/N)");
+    if (id < min || (id - min) % step != 0 || (id - min) / step >= count)
+      throw scene_error(env, "SLURM_ARRAY_TASK_ID",
+                        "task " + std::to_string(id) + " is not one of the " + std::to_string(count) + " tasks of " +
+                            array + " (use an evenly spaced --array, or give --shard K/N)");
+    *k = static_cast<int>((id - min) / step + 1);
+    *n = static_cast<int>(count);
     return;
   }
-  char tail = 0;
-  if (std::sscanf(arg.c_str(), "%d/%d%c", k, n, &tail) != 2 || *n < 1 || *k < 1 || *k > *n)
-    throw scene_error({"--shard", 0, 0}, "--shard", "'" + arg + "' is not a share (write K/N with 1 <= K <= N)");
+  // K/N, both whole numbers, 1 <= K <= N
+  const SourceLoc here{"--shard", 0, 0};
+  const auto slash = arg.find('/');
+  std::int64_t kk = 0, nn = 0;
+  const std::string what = "is not a share (write K/N with 1 <= K <= N <= 2147483647, e.g. 2/8)";
+  if (slash == std::string::npos || !parse_whole_number(arg.substr(0, slash), kMaxCasesCeiling, &kk) ||
+      !parse_whole_number(arg.substr(slash + 1), kMaxCasesCeiling, &nn) || kk < 1 || nn < 1 || kk > nn)
+    throw scene_error(here, "--shard", "'" + arg + "' " + what);
+  *k = static_cast<int>(kk);
+  *n = static_cast<int>(nn);
+}
+
+// --case-timeout SECONDS: a plain number, 0 (no limit) or up to a million hours
+double case_timeout_of(const std::string& text) {
+  double v = 0;
+  if (!parse_number(text, &v) || !std::isfinite(v) || v < 0 || v > 3.6e9 ||
+      text.find_first_of("xXpP") != std::string::npos)
+    throw scene_error({"--case-timeout", 0, 0}, "--case-timeout",
+                      "'" + text + "' is not a time limit (seconds, e.g. 600 or 0.5; 0 for none; at most 3.6e9)");
+  return v;
 }
 
 int sweep(const SweepArgs& a) {
   const auto start = std::chrono::steady_clock::now();
-  Study st = is_study_file(a.input) ? load_study(a.input) : study_of_scene(a.input, {});
+  // the options first: each checked strictly, before the study is read
+  const std::int64_t max_cases = !a.has_max_cases
+                                     ? kDefaultMaxCases
+                                     : whole(a.max_cases, {"--max-cases", 0, 0}, "--max-cases", 1, kMaxCasesCeiling,
+                                             "is not a case limit (a whole number, 1 to 2147483647)");
+  const int jobs =
+      !a.has_jobs
+          ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))
+          : static_cast<int>(whole(a.jobs, {"--jobs", 0, 0}, "--jobs", 1, kMaxJobs,
+                                   "is not a number of jobs (a whole number, 1 to " + std::to_string(kMaxJobs) + ")"));
+  const double case_timeout = a.has_case_timeout ? case_timeout_of(a.case_timeout) : kDefaultCaseTimeout_s;
+  int shard = 1, shards = 1;
+  shard_of(a.has_shard, a.shard, &shard, &shards);
+  // the study, its cases counted before any is made or checked
+  Study st = is_study_file(a.input) ? load_study(a.input, max_cases) : study_of_scene(a.input, {});
   st.sets.insert(st.sets.end(), a.sets.begin(), a.sets.end());
   if (a.one_at_a_time) st.design = "one_at_a_time";
-  for (const auto& v : a.vary) add_vary(st, v);
+  for (const auto& v : a.vary) add_vary(st, v, max_cases);
   if (st.parameters.empty())
     throw scene_error({a.input, 0, 0}, "vary", "nothing to vary (give [[vary]] tables or --vary KEY=START:STOP:COUNT)");
+  (void)count_cases(st, max_cases);
   check_study(st);  // every key and value checked before anything runs
-  int shard = 1, shards = 1;
-  shard_of(a.shard, &shard, &shards);
   const auto all = expand_cases(st);
   const auto cases = shard_cases(all, shard, shards);
-  const int jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!a.quiet)
     std::printf("%s: %zu cases%s, %d job%s\n", st.name.c_str(), cases.size(),
                 shards > 1 ? (" (share " + std::to_string(shard) + "/" + std::to_string(shards) + " of " +
@@ -84,6 +160,7 @@ int sweep(const SweepArgs& a) {
     StudyRun run;
     run.jobs = jobs;
     run.case_reports = !a.no_case_reports;
+    run.case_timeout_s = case_timeout;
     run.progress = [&](int done, int bad, int total) {
       failed = bad;
       bar(static_cast<double>(done) / total,
@@ -105,46 +182,24 @@ int sweep(const SweepArgs& a) {
 }
 
 int merge(const MergeArgs& a) {
-  // every share must come from the same study and the shares must cover it exactly once
-  Study st;
-  std::string reference;
-  std::vector<std::string> header;
-  std::vector<ResultRow> rows;
-  std::set<int> shards_seen;
-  int total = -1, count = 0;
-  for (const auto& d : a.dirs) {
-    int cases = 0, shard = 0, shards = 0;
-    const Study s = read_study_toml(d + "/study.toml", &cases, &shard, &shards);
-    const std::string same = study_toml(s, cases, 1, 1);
-    if (reference.empty()) {
-      st = s;
-      reference = same;
-      total = cases;
-      count = shards;
-    } else if (same != reference || shards != count) {
-      throw scene_error({d + "/study.toml", 0, 0}, "study", "a share of another study than " + a.dirs[0]);
-    }
-    if (!shards_seen.insert(shard).second)
-      throw scene_error({d + "/study.toml", 0, 0}, "shard", "share " + std::to_string(shard) + " given twice");
-    std::vector<std::string> h;
-    auto r = read_results_csv(d + "/results.csv", &h);
-    if (!header.empty() && h != header)
-      throw scene_error({d + "/results.csv", 1, 1}, "header", "differs from " + a.dirs[0] + "/results.csv");
-    header = h;
-    rows.insert(rows.end(), r.begin(), r.end());
-  }
-  if (static_cast<int>(shards_seen.size()) != count)
-    throw scene_error({"sweep-merge", 0, 0}, "shard", "got " + std::to_string(shards_seen.size()) + " of " +
-                                                           std::to_string(count) + " shares (give every one)");
-  std::sort(rows.begin(), rows.end(), [](const ResultRow& x, const ResultRow& y) { return x.index < y.index; });
-  for (int i = 0; i < total; ++i)
-    if (i >= static_cast<int>(rows.size()) || rows[static_cast<std::size_t>(i)].index != i)
-      throw scene_error({"sweep-merge", 0, 0}, "case", "case " + std::to_string(i) + " is missing or repeated");
+  // every share checked completely, and the shares one study's, each once, before anything is written
+  const MergedStudy m = read_shares(a.dirs);
+  const Study& st = m.study;
+  const std::vector<std::string>& header = m.header;
+  const std::vector<ResultRow>& rows = m.rows;
+  const int total = m.case_count;
   write_dir_atomically(a.out_dir, [&](const std::string& dir) {
     write_text_file(dir + "/results.csv", results_csv(header, rows));
     write_text_file(dir + "/study.toml", study_toml(st, total, 1, 1));
-    for (const auto& d : a.dirs)
-      if (fs::exists(d + "/cases")) fs::copy(d + "/cases", dir + "/cases", fs::copy_options::recursive);
+    // each case's report from the share it belongs to (a stray folder in a share is left behind)
+    for (const auto& r : rows) {
+      char name[32];
+      std::snprintf(name, sizeof name, "cases/case_%04d", r.index);
+      const fs::path from = fs::path(m.share_dirs[static_cast<std::size_t>(r.index) % m.share_dirs.size()]) / name;
+      if (!fs::is_directory(fs::symlink_status(from))) continue;
+      fs::create_directories(fs::path(dir) / "cases");
+      fs::copy(from, fs::path(dir) / name, fs::copy_options::recursive | fs::copy_options::copy_symlinks);
+    }
     write_study_report(dir, st, header, rows);
   });
   if (!a.quiet) std::printf("merged %zu shares, %d cases into %s\n", a.dirs.size(), total, a.out_dir.c_str());
@@ -161,12 +216,25 @@ void register_sweep(CLI::App& app, std::function<int()>& run) {
   sub->add_flag("--one-at-a-time", args->one_at_a_time, "vary one parameter at a time around the base (default: grid)");
   sub->add_option("-o,--output", args->out_dir, "output folder (results.csv, study.toml, index.html, cases/)")
       ->required();
-  sub->add_option("-j,--jobs", args->jobs, "worker processes (default: every core)");
-  sub->add_option("--shard", args->shard,
-                  "K/N: run only the K-th of N deterministic shares (default: from SLURM_ARRAY_TASK_ID/COUNT)");
+  auto* jobs = sub->add_option("-j,--jobs", args->jobs, "worker processes, 1 to 1024 (default: every core)");
+  auto* max_cases = sub->add_option("--max-cases", args->max_cases,
+                                    "refuse a study of more cases than this (default 10000; at most 2147483647)");
+  auto* case_timeout =
+      sub->add_option("--case-timeout", args->case_timeout,
+                      "seconds a case may run before its worker is killed and the case recorded as failed "
+                      "(default 3600; 0: no limit)");
+  auto* shard = sub->add_option(
+      "--shard", args->shard,
+      "K/N: run only the K-th of N deterministic shares (default: from SLURM_ARRAY_TASK_ID, _MIN, _COUNT)");
   sub->add_flag("--no-case-reports", args->no_case_reports, "skip the full report of every case");
   sub->add_flag("-q,--quiet", args->quiet, "no progress bar or summary");
-  sub->callback([&run, args] { run = [args] { return guarded([&] { return sweep(*args); }); }; });
+  sub->callback([&run, args, jobs, max_cases, case_timeout, shard] {
+    args->has_jobs = jobs->count() > 0;
+    args->has_max_cases = max_cases->count() > 0;
+    args->has_case_timeout = case_timeout->count() > 0;
+    args->has_shard = shard->count() > 0;
+    run = [args] { return guarded([&] { return sweep(*args); }); };
+  });
 
   auto margs = std::make_shared<MergeArgs>();
   auto* m = app.add_subcommand("sweep-merge", "merge the shares of a study (sweep --shard) into one result and report");

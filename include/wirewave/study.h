@@ -102,7 +102,7 @@ struct CaseResult {
 std::vector<std::string> results_header(const Study& study);
 
 /// The default per-case time limit in seconds (`sweep --case-timeout` changes it): an hour, over
-/// a thousand times the slowest bundled case (about 2.5 s with its report), so only a case that
+/// a thousand times a bundled study's case on `fe` (about 2.4 s with its report), so only a case that
 /// hangs or was given a scene orders of magnitude larger reaches it.
 constexpr double kDefaultCaseTimeout_s = 3600.0;
 

@@ -1,11 +1,22 @@
 // Parameter studies through the command line: the same results whatever the number of jobs or
 // shards, bad studies refused before anything runs, failing cases recorded, the physics of a
-// static-force study, and the Slurm and GNU parallel example scripts.
+// static-force study, and the Slurm and GNU parallel example scripts; and hostile input (edited
+// shares, huge studies, malformed options and Slurm variables), cases past their time limit and
+// signals (issue 12).
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
+#include <thread>
 
 #include "../helpers.h"
 
@@ -153,4 +164,559 @@ TEST_CASE("sweep: the Slurm array and GNU parallel example scripts produce the o
                           dir + "/par' >/dev/null 2>&1";
   REQUIRE(std::system(cmd.c_str()) == 0);
   CHECK(one == wwtest::read_file(dir + "/par/merged/results.csv"));
+}
+
+// ---- issue 12: hostile input refused, runs that cannot finish stopped, signals cleaned up ----
+
+namespace {
+const std::string kExe = WIREWAVE_EXE;
+
+void write_file(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+// the text with its first `from` replaced (the test fails if there is none)
+std::string replace_once(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  return text.replace(at, from.size(), to);
+}
+
+// the lines of a file, without their line ends
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string l; std::getline(ss, l);) out.push_back(l);
+  return out;
+}
+
+std::string join_lines(const std::vector<std::string>& lines) {
+  std::string out;
+  for (const auto& l : lines) out += l + "\n";
+  return out;
+}
+
+// the two shares of kGrid (cases 0, 2, 4 all ok in the first; 1, 3, 5 all failed in the second),
+// made once per test case
+std::string make_shares(const std::string& name) {
+  const std::string dir = wwtest::temp_dir(name);
+  for (int k = 1; k <= 2; ++k)
+    REQUIRE(run_cli("sweep " + en_scene() + " " + kGrid + " --no-case-reports --shard " + std::to_string(k) +
+                    "/2 -o '" + dir + "/s" + std::to_string(k) + "' --quiet")
+                .code == 0);
+  return dir;
+}
+
+// a fresh copy of the shares, one file of it changed, merged: the result of sweep-merge
+struct Tamper {
+  const char* what;
+  const char* file;                              // "s1/study.toml", "s2/results.csv", ...
+  std::function<std::string(std::string)> edit;  // the file's text, changed
+  std::vector<std::string> expect;               // in stderr, after the file's path
+};
+
+void check_refused(const std::string& shares, const Tamper& t, int n) {
+  INFO(t.what);
+  const std::string dir = shares + "/t" + std::to_string(n);
+  fs::create_directories(dir);
+  for (const char* s : {"s1", "s2"}) fs::copy(shares + "/" + s, dir + "/" + s, fs::copy_options::recursive);
+  const std::string path = dir + "/" + t.file;
+  const std::string text = t.edit(wwtest::read_file(path));
+  if (text == "<delete>")
+    fs::remove(path);
+  else
+    write_file(path, text);
+  const auto r = run_cli("sweep-merge '" + dir + "/s1' '" + dir + "/s2' -o '" + dir + "/merged' --quiet");
+  INFO(r.err);
+  CHECK(r.code == 2);
+  for (const auto& e : t.expect) CHECK(r.err.find(e) != std::string::npos);
+  CHECK(r.err.find("nothing was written") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/merged"));
+  for (const auto& entry : fs::directory_iterator(dir))
+    CHECK(entry.path().filename().string().rfind(".merged", 0) != 0);
+}
+
+// the environment of the command line for one test: the Slurm variables set as given, the
+// others unset, and put back afterwards
+class SlurmEnv {
+ public:
+  explicit SlurmEnv(const std::vector<std::pair<std::string, std::string>>& vars) {
+    for (const char* n : kNames) {
+      if (const char* v = std::getenv(n)) saved_.push_back({n, v});
+      ::unsetenv(n);
+    }
+    for (const auto& [k, v] : vars) ::setenv(k.c_str(), v.c_str(), 1);
+  }
+  ~SlurmEnv() {
+    for (const char* n : kNames) ::unsetenv(n);
+    for (const auto& [k, v] : saved_) ::setenv(k.c_str(), v.c_str(), 1);
+  }
+
+ private:
+  static constexpr const char* kNames[] = {"SLURM_ARRAY_TASK_ID", "SLURM_ARRAY_TASK_MIN", "SLURM_ARRAY_TASK_MAX",
+                                           "SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_STEP"};
+  std::vector<std::pair<std::string, std::string>> saved_;
+};
+
+// a process by pid: alive (running or sleeping, not a zombie and not gone)
+bool alive(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat;
+  if (!std::getline(in, stat)) return false;
+  const auto close = stat.rfind(')');
+  return close != std::string::npos && close + 2 < stat.size() && stat[close + 2] != 'Z';
+}
+
+// the pids of the live children of a process (from /proc/*/stat: the fourth field is the parent)
+std::vector<pid_t> children_of(pid_t parent) {
+  std::vector<pid_t> out;
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(entry.path() / "stat");
+    std::string stat;
+    if (!std::getline(in, stat)) continue;
+    const auto close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::stringstream rest(stat.substr(close + 2));
+    char state = 0;
+    long ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == parent && state != 'Z') out.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return out;
+}
+
+// wirewave started in the background with arguments (no shell), its output thrown away
+pid_t start_cli(const std::vector<std::string>& args) {
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(kExe.c_str()));
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const int null = ::open("/dev/null", O_RDWR);
+    ::dup2(null, 0);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execv(kExe.c_str(), argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// wait for a process of ours to end, at most `seconds` (then it is killed and -1 returned)
+int wait_for(pid_t pid, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  int status = 0;
+  while (std::chrono::steady_clock::now() < end) {
+    if (::waitpid(pid, &status, WNOHANG) == pid) return status;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, &status, 0);
+  return -1;
+}
+
+// the workers of a sweep once it has `n` of them (at most 20 s)
+std::vector<pid_t> wait_for_workers(pid_t sweep, std::size_t n) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  std::vector<pid_t> workers;
+  while (std::chrono::steady_clock::now() < end && workers.size() < n) {
+    workers = children_of(sweep);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return workers;
+}
+
+// the slow cases of the signal tests: the fe model on 5 cm elements (48000 unknowns, minutes each)
+const std::vector<std::string> kSlow = {"--set",
+                                        "run.model=\"fe\"",
+                                        "--set",
+                                        "run.element_length_m=0.05",
+                                        "--vary",
+                                        "pantograph[0].static_force_N=[100.0, 120.0]",
+                                        "--no-case-reports",
+                                        "--quiet",
+                                        "-j",
+                                        "2"};
+}  // namespace
+
+TEST_CASE("sweep-merge: a study.toml edited or from another version is refused, located, nothing written", "[sweep]") {
+  const std::string shares = make_shares("merge_toml");
+  // untouched, the shares merge (so each refusal below is the edit's doing)
+  REQUIRE(run_cli("sweep-merge '" + shares + "/s1' '" + shares + "/s2' -o '" + shares + "/ok' --quiet").code == 0);
+  const std::string extra_vary =
+      "\n[[vary]]\nkey = \"contact.stiffness_N_m\"\nbase = \"50000.0\"\nvalues = [\"50000.0\"]\n";
+  const std::vector<Tamper> tampers = {
+      {"a vary key of the wrong type",
+       "s1/study.toml",
+       [](std::string t) { return replace_once(t, "key = \"pantograph[0].static_force_N\"", "key = 5"); },
+       {"s1/study.toml:17:7: error: vary[0].key: not a string"}},
+      {"vary values of the wrong type",
+       "s1/study.toml",
+       [](std::string t) {
+         return replace_once(t, "values = [\"100\", \"120\", \"140\"]", "values = [100, 120, 140]");
+       },
+       {"s1/study.toml:19:11: error: vary[0].values: an element that is not a string"}},
+      {"a pantograph count that does not match the results",
+       "s1/study.toml",
+       [](std::string t) { return replace_once(t, "pantographs = 1", "pantographs = 2"); },
+       {"s1/results.csv:1:", "error: header: ", "'p1_mean_force_N' and after are missing"}},
+      {"more [[vary]] tables than columns",
+       "s1/study.toml",
+       [&](std::string t) { return t + extra_vary; },
+       {"s1/results.csv:1:", "error: header: column 6 is 'p0_", "expected 'contact.stiffness_N_m'"}},
+      {"a [[vary]] table more that changes the case count",
+       "s1/study.toml",
+       [&](std::string t) { return replace_once(t + extra_vary, "[\"50000.0\"]", "[\"50000.0\", \"60000.0\"]"); },
+       {"s1/study.toml:10:9: error: cases: 6, but the [[vary]] values give 12 cases"}},
+      {"a shard index beyond the count",
+       "s2/study.toml",
+       [](std::string t) { return replace_once(t, "index = 2", "index = 3"); },
+       {"s2/study.toml:13:9: error: shard.index: share 3 of 2 does not exist"}},
+      {"a shard count that is no number",
+       "s2/study.toml",
+       [](std::string t) { return replace_once(t, "count = 2", "count = \"2\""); },
+       {"s2/study.toml:14:9: error: shard.count: not a whole number"}},
+      {"a key of another version",
+       "s1/study.toml",
+       [](std::string t) { return replace_once(t, "schema_version = 1\n", "schema_version = 1\nformat = 2\n"); },
+       {"s1/study.toml:3:10: error: format: unknown key"}},
+      {"another schema version",
+       "s1/study.toml",
+       [](std::string t) { return replace_once(t, "schema_version = 1", "schema_version = 2"); },
+       {"s1/study.toml:2:18: error: schema_version: not 1, the schema this wirewave reads"}},
+      {"a syntax error",
+       "s1/study.toml",
+       [](std::string t) { return replace_once(t, "cases = 6", "cases = "); },
+       {"s1/study.toml:10:", "error: study.toml: "}},
+      {"shares of two studies",
+       "s2/study.toml",
+       [](std::string t) { return replace_once(t, "\"run.model=\\\"stiffness\\\"\"", "\"run.model=\\\"fe\\\"\""); },
+       {"s2/study.toml: error: study: a share of another study than"}},
+      {"study.toml missing",
+       "s2/study.toml",
+       [](std::string) { return std::string("<delete>"); },
+       {"s2/study.toml: error: study.toml: missing"}},
+  };
+  for (std::size_t i = 0; i < tampers.size(); ++i) check_refused(shares, tampers[i], static_cast<int>(i));
+}
+
+TEST_CASE("sweep-merge: a results.csv edited or from another version is refused at its line and column", "[sweep]") {
+  const std::string shares = make_shares("merge_csv");
+  REQUIRE(run_cli("sweep-merge '" + shares + "/s1' '" + shares + "/s2' -o '" + shares + "/ok' --quiet").code == 0);
+  // share 1 holds cases 0, 2, 4 (lines 2 to 4, all ok, no quoted cells); share 2 cases 1, 3, 5 (all failed)
+  auto line = [](std::string t, std::size_t n, const std::function<std::string(std::string)>& f) {
+    auto l = lines_of(t);
+    REQUIRE(n < l.size());
+    l[n] = f(l[n]);
+    return join_lines(l);
+  };
+  auto cells = [](const std::string& l) {
+    std::vector<std::string> c;
+    std::stringstream ss(l);
+    for (std::string x; std::getline(ss, x, ',');) c.push_back(x);
+    if (!l.empty() && l.back() == ',') c.push_back("");
+    return c;
+  };
+  auto join = [](const std::vector<std::string>& c) {
+    std::string o;
+    for (std::size_t i = 0; i < c.size(); ++i) o += (i ? "," : "") + c[i];
+    return o;
+  };
+  const std::vector<Tamper> tampers = {
+      {"a statistic column missing",
+       "s1/results.csv",
+       [&](std::string t) {
+         auto l = lines_of(t);
+         const auto h = cells(l[0]);
+         const auto col = std::find(h.begin(), h.end(), "p0_std_force_N") - h.begin();
+         REQUIRE(col < static_cast<long>(h.size()));
+         for (auto& x : l) {
+           auto c = cells(x);
+           c.erase(c.begin() + col);
+           x = join(c);
+         }
+         return join_lines(l);
+       },
+       {"s1/results.csv:1:", "error: header: column", "expected 'p0_std_force_N'"}},
+      {"a fractional case index",
+       "s1/results.csv",
+       [&](std::string t) { return line(t, 2, [](std::string l) { return replace_once(l, "2,", "2.5,"); }); },
+       {"s1/results.csv:3:1: error: case: '2.5' is not a case number"}},
+      {"a case beyond the study",
+       "s1/results.csv",
+       [&](std::string t) { return t + replace_once(lines_of(t)[1], "0,", "6,") + "\n"; },
+       {"s1/results.csv:5:1: error: case: case 6 does not exist (the study has 6 cases, 0 to 5)"}},
+      {"an extra row for a case of another share",
+       "s1/results.csv",
+       [&](std::string t) { return t + replace_once(lines_of(t)[1], "0,", "1,") + "\n"; },
+       {"s1/results.csv:5:1: error: case: case 1 belongs to share 2 of 2, not to this share 1"}},
+      {"a case given twice",
+       "s1/results.csv",
+       [&](std::string t) { return t + lines_of(t)[1] + "\n"; },
+       {"s1/results.csv:5:1: error: case: case 0 given twice (lines 2 and 5)"}},
+      {"a case missing",
+       "s1/results.csv",
+       [&](std::string t) {
+         auto l = lines_of(t);
+         l.erase(l.begin() + 3);
+         return join_lines(l);
+       },
+       {"s1/results.csv: error: case: case 4 is missing"}},
+      {"a varied value that is not its case's",
+       "s1/results.csv",
+       [&](std::string t) {
+         return line(t, 1, [](std::string l) { return replace_once(l, "0,ok,,100,", "0,ok,,110,"); });
+       },
+       {"s1/results.csv:2:7: error: pantograph[0].static_force_N: '110' in case 0, whose value is '100'"}},
+      {"a statistic that is no number",
+       "s1/results.csv",
+       [&](std::string t) {
+         return line(t, 1, [&](std::string l) {
+           auto c = cells(l);
+           c[5] = "abc";
+           return join(c);
+         });
+       },
+       {"s1/results.csv:2:", "'abc' is not a number"}},
+      {"a cell too few",
+       "s1/results.csv",
+       [&](std::string t) { return line(t, 1, [](std::string l) { return l.substr(0, l.rfind(',')); }); },
+       {"s1/results.csv:2:1: error: row: "}},
+      {"a quote never closed",
+       "s1/results.csv",
+       [&](std::string t) { return line(t, 1, [](std::string l) { return replace_once(l, "0,ok,,", "0,ok,\","); }); },
+       {"s1/results.csv:2:6: error: row: a quote that is never closed"}},
+      {"a status that is neither ok nor failed",
+       "s1/results.csv",
+       [&](std::string t) { return line(t, 1, [](std::string l) { return replace_once(l, "0,ok,", "0,good,"); }); },
+       {"s1/results.csv:2:3: error: status: 'good' is not a status (ok or failed)"}},
+      {"metric cells in a failed case",
+       "s2/results.csv",
+       [&](std::string t) { return line(t, 1, [](std::string l) { return l + "pass"; }); },
+       {"s2/results.csv:2:", "'pass' in a failed case"}},
+      {"results.csv missing",
+       "s2/results.csv",
+       [](std::string) { return std::string("<delete>"); },
+       {"s2/results.csv: error: results.csv: missing"}},
+  };
+  for (std::size_t i = 0; i < tampers.size(); ++i) check_refused(shares, tampers[i], static_cast<int>(i));
+}
+
+TEST_CASE("sweep: a study that is not valid TOML is refused at its syntax error, not as 'nothing to vary'", "[sweep]") {
+  const std::string dir = wwtest::temp_dir("sweep_syntax");
+  const std::string study = dir + "/broken.study.toml";
+  write_file(study, "schema_version = 1\nscene = " + en_scene() +
+                        "\n\n[[vary]]\nkey = \"run.speed_kmh\"\nvalues = [200.0, 250.0\n");
+  const auto r = run_cli("sweep '" + study + "' -o '" + dir + "/out'");
+  INFO(r.err);
+  CHECK(r.code == 2);
+  CHECK(r.err.find(study + ":6:24: error: (syntax): Error while parsing array") != std::string::npos);
+  CHECK(r.err.find("nothing to vary") == std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/out"));
+}
+
+TEST_CASE("sweep: a study of too many cases is refused with its count, before any case is made", "[sweep]") {
+  const std::string dir = wwtest::temp_dir("sweep_cap");
+  // 16 parameters of 16 values: 2^64 cases, which wrapped to 0 and "succeeded" with no rows
+  std::string grid;
+  for (const char* key :
+       {"run.speed_kmh", "pantograph[0].static_force_N", "contact.stiffness_N_m", "catenary.contact_wire.tension_N",
+        "catenary.contact_wire.mass_per_length_kg_m", "catenary.contact_wire.bending_stiffness_Nm2",
+        "catenary.messenger_wire.tension_N", "catenary.messenger_wire.mass_per_length_kg_m",
+        "catenary.messenger_wire.bending_stiffness_Nm2", "catenary.droppers.stiffness_N_m", "catenary.droppers.mass_kg",
+        "catenary.droppers.contact_clamp_mass_kg", "catenary.droppers.messenger_clamp_mass_kg",
+        "catenary.supports.steady_arm_mass_kg", "catenary.supports.steady_arm_stiffness_N_m",
+        "catenary.supports.messenger_support_stiffness_N_m"})
+    grid += std::string(" --vary '") + key + "=1:16:16'";
+  auto r = run_cli("sweep " + en_scene() + grid + " -o '" + dir + "/out'");
+  INFO(r.err);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("error: vary: the study has more than 18446744073709551615 cases (16 x 16 x 16") !=
+        std::string::npos);
+  CHECK(r.err.find("more than the limit of 10000") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/out"));
+  // a range of 1e8 values, from the command line and in a study file (at its range line)
+  r = run_cli("sweep " + en_scene() + " --vary 'run.speed_kmh=100:300:100000000' -o '" + dir + "/out'");
+  CHECK(r.code == 2);
+  CHECK(r.err.find("--vary: error: run.speed_kmh: COUNT 100000000 is more than the limit of 10000 cases") !=
+        std::string::npos);
+  const std::string study = dir + "/huge.study.toml";
+  write_file(study, "schema_version = 1\nscene = " + en_scene() +
+                        "\n\n[[vary]]\nkey = \"run.speed_kmh\"\nrange = \"100:300:100000000\"\n");
+  r = run_cli("sweep '" + study + "' -o '" + dir + "/out'");
+  CHECK(r.code == 2);
+  CHECK(r.err.find(study + ":6:9: error: vary[0].range: COUNT 100000000 is more than the limit") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/out"));
+  // --max-cases: a lower limit refuses 3 cases; a higher one lets 101 x 100 through to the key check
+  const std::string three =
+      " --set 'run.model=\"stiffness\"' --vary 'pantograph[0].static_force_N=[100.0, 120.0, 140.0]'";
+  r = run_cli("sweep " + en_scene() + three + " --max-cases 2 -o '" + dir + "/out'");
+  CHECK(r.code == 2);
+  CHECK(r.err.find("error: vary: the study has 3 cases (3), more than the limit of 2") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/out"));
+  r = run_cli("sweep " + en_scene() + three + " --max-cases 3 --no-case-reports -o '" + dir + "/out' --quiet");
+  CHECK(r.code == 0);
+  CHECK(csv_column(wwtest::read_file(dir + "/out/results.csv"), "case") == std::vector<std::string>{"0", "1", "2"});
+  const std::string big = " --vary 'pantograph[0].static_force_N=100:200:101' --vary 'run.speed_kmhh=200:300:100'";
+  r = run_cli("sweep " + en_scene() + big + " -o '" + dir + "/big'");
+  CHECK(r.code == 2);
+  CHECK(r.err.find("the study has 10100 cases (101 x 100), more than the limit of 10000") != std::string::npos);
+  r = run_cli("sweep " + en_scene() + big + " --max-cases 20000 -o '" + dir + "/big'");
+  CHECK(r.code == 2);
+  CHECK(r.err.find("the study has") == std::string::npos);
+  CHECK(r.err.find("run.speed_kmhh: value 200: unknown key") != std::string::npos);
+  for (const char* bad : {"0", "-1", "1e5", "99999999999", "ten"}) {
+    r = run_cli("sweep " + en_scene() + three + " --max-cases " + bad + " -o '" + dir + "/big'");
+    INFO(bad);
+    CHECK(r.code == 2);
+    CHECK(r.err.find("--max-cases: error: --max-cases: '" + std::string(bad) + "' is not a case limit") !=
+          std::string::npos);
+  }
+  CHECK_FALSE(fs::exists(dir + "/big"));
+}
+
+TEST_CASE("sweep: a case past the time limit is stopped and recorded as failed; the study goes on", "[sweep]") {
+  // the stiffness case takes about 0.1 s; the fe case on 5 cm elements (48000 unknowns) minutes
+  const std::string dir = wwtest::temp_dir("sweep_timeout");
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = run_cli("sweep " + en_scene() +
+                         " --set run.element_length_m=0.05 --vary 'run.model=[\"stiffness\", \"fe\"]'"
+                         " --case-timeout 3 -j 2 --no-case-reports -o '" +
+                         dir + "/out' --quiet");
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(wall < 30);  // stopped, not run to its end
+  const std::string csv = wwtest::read_file(dir + "/out/results.csv");
+  CHECK(csv_column(csv, "status") == std::vector<std::string>{"ok", "failed"});
+  CHECK(csv.find("\n1,failed,\"stopped: still running after the case time limit of 3 s (raise it with "
+                 "--case-timeout SECONDS, 0 for none)\",\"\"\"fe\"\"\",,,") != std::string::npos);
+  CHECK(std::stod(csv_column(csv, "p0_mean_force_N")[0]) > 50);
+  // the limit itself is checked strictly
+  for (const char* bad : {"-1", "nan", "inf", "1e99", "0x10", "3s", ""}) {
+    INFO(bad);
+    const auto b = run_cli("sweep " + en_scene() + " --vary 'run.speed_kmh=[250.0]' --case-timeout '" + bad + "' -o '" +
+                           dir + "/bad'");
+    CHECK(b.code == 2);
+    CHECK(b.err.find("--case-timeout") != std::string::npos);
+  }
+  CHECK_FALSE(fs::exists(dir + "/bad"));
+}
+
+TEST_CASE("sweep: the Slurm variables are read strictly and MIN is required; --shard and --jobs too", "[sweep]") {
+  const std::string dir = wwtest::temp_dir("sweep_slurm");
+  const std::string study = "'" + std::string(WIREWAVE_SOURCE_DIR) + "/tests/data/small.study.toml'";
+  const std::string out = " --no-case-reports --quiet -o '" + dir + "/out'";
+  // refused: each names the variable
+  const std::vector<std::pair<std::vector<std::pair<std::string, std::string>>, std::string>> refused = {
+      {{{"SLURM_ARRAY_TASK_ID", "abc"}, {"SLURM_ARRAY_TASK_MIN", "1"}, {"SLURM_ARRAY_TASK_COUNT", "2"}},
+       "environment: error: SLURM_ARRAY_TASK_ID: 'abc' is not a whole number"},
+      {{{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_COUNT", "2"}},
+       "environment: error: SLURM_ARRAY_TASK_MIN: not set, so task 1 is no known share"},
+      {{{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_MIN", "1"}, {"SLURM_ARRAY_TASK_COUNT", "2 "}},
+       "environment: error: SLURM_ARRAY_TASK_COUNT: '2 ' is not a whole number"},
+      {{{"SLURM_ARRAY_TASK_ID", "4294967297"}, {"SLURM_ARRAY_TASK_MIN", "1"}, {"SLURM_ARRAY_TASK_COUNT", "2"}},
+       "environment: error: SLURM_ARRAY_TASK_ID: '4294967297' is not a whole number"},
+      {{{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_MIN", "-1"}, {"SLURM_ARRAY_TASK_COUNT", "2"}},
+       "environment: error: SLURM_ARRAY_TASK_MIN: '-1' is not a whole number"},
+      {{{"SLURM_ARRAY_TASK_ID", "3"}, {"SLURM_ARRAY_TASK_MIN", "1"}, {"SLURM_ARRAY_TASK_COUNT", "2"}},
+       "environment: error: SLURM_ARRAY_TASK_ID: task 3 is not one of the 2 tasks of --array=1-2"},
+      {{{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_MIN", "1"}, {"SLURM_ARRAY_TASK_COUNT", "0"}},
+       "environment: error: SLURM_ARRAY_TASK_COUNT: 0 tasks"},
+      {{{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_MIN", "1"}},
+       "environment: error: SLURM_ARRAY_TASK_COUNT: not set"},
+      {{{"SLURM_ARRAY_TASK_ID", "1"},
+        {"SLURM_ARRAY_TASK_MIN", "1"},
+        {"SLURM_ARRAY_TASK_COUNT", "3"},
+        {"SLURM_ARRAY_TASK_MAX", "9"}},
+       "environment: error: SLURM_ARRAY_TASK_MAX: 9, but 3 tasks from 1 in steps of 1 end at 3"},
+  };
+  for (const auto& [vars, message] : refused) {
+    INFO(message);
+    const SlurmEnv env(vars);
+    const auto r = run_cli("sweep " + study + out);
+    INFO(r.err);
+    CHECK(r.code == 2);
+    CHECK(r.err.find(message) != std::string::npos);
+    CHECK_FALSE(fs::exists(dir + "/out"));
+  }
+  // accepted: ids from 1 and from 0 give the same first share; a stepped array its place in it
+  const std::vector<std::pair<std::vector<std::pair<std::string, std::string>>, std::vector<std::string>>> shares = {
+      {{{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_MIN", "1"}, {"SLURM_ARRAY_TASK_COUNT", "2"}}, {"0", "2", "4"}},
+      {{{"SLURM_ARRAY_TASK_ID", "0"}, {"SLURM_ARRAY_TASK_MIN", "0"}, {"SLURM_ARRAY_TASK_COUNT", "2"}}, {"0", "2", "4"}},
+      {{{"SLURM_ARRAY_TASK_ID", "12"},
+        {"SLURM_ARRAY_TASK_MIN", "10"},
+        {"SLURM_ARRAY_TASK_STEP", "2"},
+        {"SLURM_ARRAY_TASK_MAX", "14"},
+        {"SLURM_ARRAY_TASK_COUNT", "3"}},
+       {"1", "4"}},
+  };
+  for (const auto& [vars, cases] : shares) {
+    const SlurmEnv env(vars);
+    const auto r = run_cli("sweep " + study + out);
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    CHECK(csv_column(wwtest::read_file(dir + "/out/results.csv"), "case") == cases);
+    fs::remove_all(dir + "/out");
+  }
+  // --shard and --jobs: whole numbers in range, nothing else
+  for (const char* bad : {"3/2", "0/2", "1/0", "1/2x", "1/99999999999", "-1/2", "1/+2", "2"}) {
+    INFO(bad);
+    const auto r = run_cli("sweep " + study + " --shard " + bad + out);
+    CHECK(r.code == 2);
+    CHECK(r.err.find("--shard: error: --shard: '" + std::string(bad) + "' is not a share") != std::string::npos);
+  }
+  for (const char* bad : {"0", "-1", "1025", "99999999999", "2x", "1.5"}) {
+    INFO(bad);
+    const auto r = run_cli("sweep " + study + " --jobs " + bad + out);
+    CHECK(r.code == 2);
+    CHECK(r.err.find("--jobs: error: --jobs: '" + std::string(bad) + "' is not a number of jobs") != std::string::npos);
+  }
+  CHECK_FALSE(fs::exists(dir + "/out"));
+}
+
+TEST_CASE("sweep: SIGTERM kills and reaps every worker, exits 143 and leaves the previous output as it was",
+          "[sweep]") {
+  const std::string dir = wwtest::temp_dir("sweep_sigterm");
+  const std::string out = dir + "/out";
+  REQUIRE(run_cli("sweep " + en_scene() +
+                  " --set 'run.model=\"stiffness\"' --vary 'pantograph[0].static_force_N=[100.0]'"
+                  " --no-case-reports -o '" +
+                  out + "' --quiet")
+              .code == 0);
+  const std::string before = wwtest::read_file(out + "/results.csv");
+  REQUIRE(before.size() > 100);
+  // the same folder again, with two slow cases; SIGTERM once both workers run
+  std::vector<std::string> args = {"sweep", wwtest::scene_path("en50318_2002_250.toml"), "-o", out};
+  args.insert(args.end(), kSlow.begin(), kSlow.end());
+  const pid_t sweep = start_cli(args);
+  const auto workers = wait_for_workers(sweep, 2);
+  REQUIRE(workers.size() == 2);
+  REQUIRE(::kill(sweep, SIGTERM) == 0);
+  const int status = wait_for(sweep, 20);
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 143);
+  for (const pid_t w : workers) CHECK_FALSE(alive(w));
+  for (const auto& entry : fs::directory_iterator(dir)) CHECK(entry.path().filename().string().rfind(".out.", 0) != 0);
+  CHECK(wwtest::read_file(out + "/results.csv") == before);
+}
+
+TEST_CASE("sweep: the workers die with a sweep killed hard (SIGKILL)", "[sweep]") {
+  const std::string dir = wwtest::temp_dir("sweep_sigkill");
+  std::vector<std::string> args = {"sweep", wwtest::scene_path("en50318_2002_250.toml"), "-o", dir + "/out"};
+  args.insert(args.end(), kSlow.begin(), kSlow.end());
+  const pid_t sweep = start_cli(args);
+  const auto workers = wait_for_workers(sweep, 2);
+  REQUIRE(workers.size() == 2);
+  REQUIRE(::kill(sweep, SIGKILL) == 0);
+  const int status = wait_for(sweep, 20);
+  CHECK(WIFSIGNALED(status));
+  // the kernel sends each worker SIGKILL as its parent goes: none computes on
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  auto any_alive = [&] { return std::any_of(workers.begin(), workers.end(), alive); };
+  while (any_alive() && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  CHECK_FALSE(any_alive());
 }

@@ -50,7 +50,8 @@ constexpr std::int64_t kMaxCasesCeiling = 2147483647;
 Study load_study(const std::string& path, std::int64_t max_cases = kDefaultMaxCases);
 
 /// Whether a TOML file is a study (it has a top-level `scene` key or `[[vary]]` tables). A file
-/// that is not valid TOML is a SceneError at the syntax error's line and column, study or not.
+/// that cannot be read is a SceneError, and one that is not valid TOML a SceneError at the syntax
+/// error's line and column, study or not.
 bool is_study_file(const std::string& path);
 
 /// A study of one scene: no parameters yet (add them with add_vary).
@@ -68,7 +69,8 @@ std::int64_t count_cases(const Study& study, std::int64_t max_cases);
 /// Check every parameter against the scene's keys before anything runs: an unknown key, a value
 /// of the wrong type or out of range is a SceneError located where the parameter was given.
 /// Fills each parameter's base_value. Values that are valid but inconsistent with the rest of
-/// a case (a speed above the wave speed) are left for the case to fail.
+/// a case (a speed above the wave speed) are left for the case to fail. Throws Interrupted on
+/// SIGINT/SIGTERM (it loads the scene once per value).
 void check_study(Study& study);
 
 /// The cases in their fixed order: grid with the first parameter varying slowest; one at a

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "../io/csv.h"
+#include "wirewave/interrupt.h"
 #include "wirewave/metrics.h"
 #include "wirewave/output.h"
 #include "wirewave/scene.h"
@@ -110,9 +111,9 @@ std::vector<Override> overrides_of(const std::vector<std::string>& sets) {
 }  // namespace
 
 bool is_study_file(const std::string& path) {
-  // a file that cannot be read is the scene loader's to report; a syntax error is reported here,
-  // where it is found, study or scene
-  if (!std::ifstream(path)) return false;
+  // a file that cannot be read, or a syntax error, is reported here, where it is found, study or scene
+  if (!std::filesystem::is_regular_file(path) || !std::ifstream(path))
+    fail({path, 0, 0}, "(file)", "cannot open the study or scene file (give a readable TOML file)");
   try {
     const toml::table t = toml::parse_file(path);
     return t.contains("vary") || t.contains("scene");
@@ -266,6 +267,7 @@ void check_study(Study& st) {
     // each value alone on the base: its own problems (unknown key, type, range) stop the study
     std::set<std::string> reported;
     for (const auto& v : p.values) {
+      check_interrupt();  // up to one scene load per value: a long check stops on SIGINT/SIGTERM too
       auto sets = st.sets;
       sets.push_back(p.key + "=" + v);
       try {

@@ -24,6 +24,7 @@ struct Study {
   std::string name, description;
   std::string source_path;         ///< the study file, or the scene for a scene plus --vary
   std::string scene_path;          ///< the base scene
+  SourceLoc scene_loc;             ///< where the study names it (its `scene` key), for messages
   std::vector<std::string> sets;   ///< overrides of the base scene, KEY=VALUE
   std::string design = "grid";     ///< "grid" | "one_at_a_time"
   std::vector<StudyParameter> parameters;

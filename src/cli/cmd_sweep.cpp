@@ -143,7 +143,9 @@ int sweep(const SweepArgs& a) {
   if (a.one_at_a_time) st.design = "one_at_a_time";
   for (const auto& v : a.vary) add_vary(st, v, max_cases);
   if (st.parameters.empty())
-    throw scene_error({a.input, 0, 0}, "vary", "nothing to vary (give [[vary]] tables or --vary KEY=START:STOP:COUNT)");
+    throw scene_error(a.vary.empty() ? SourceLoc{a.input, 1, 1} : SourceLoc{"--vary", 0, 0}, "vary",
+                      "nothing to vary (the file has no [[vary]] table: give [[vary]] tables or --vary "
+                      "KEY=START:STOP:COUNT)");
   (void)count_cases(st, max_cases);
   check_study(st);  // every key and value checked before anything runs
   const auto all = expand_cases(st);

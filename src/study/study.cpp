@@ -139,6 +139,7 @@ Study load_study(const std::string& path, std::int64_t max_cases) {
   st.description = t["description"].value_or(std::string());
   if (auto scene = t["scene"].value<std::string>()) {
     st.scene_path = scene->empty() || (*scene)[0] == '/' ? *scene : directory_of(path) + "/" + *scene;
+    st.scene_loc = loc_of(path, t.get("scene")->source());
   } else {
     problem(t.get("scene"), "scene", "missing or not a string (the base scene file, relative to the study)");
   }
@@ -172,7 +173,10 @@ Study load_study(const std::string& path, std::int64_t max_cases) {
       for (auto&& [k, node] : v)
         if (k != "key" && k != "values" && k != "range")
           problem(&node, where + "." + std::string(k.str()), "unknown key (allowed: key, values, range)");
-      if (auto key = v["key"].value<std::string>()) {
+      if (auto key = v["key"].value<std::string>(); key && key->empty()) {
+        problem(v.get("key"), where + ".key", "empty (a scene key, e.g. run.speed_kmh)");
+        continue;
+      } else if (key) {
         p.key = *key;
         p.loc = loc_of(path, v.get("key")->source());
       } else {
@@ -245,8 +249,21 @@ void add_vary(Study& st, const std::string& arg, std::int64_t max_cases) {
 }
 
 void check_study(Study& st) {
-  // the base scene itself, with the study's overrides
-  const SceneDesc base = load_scene(st.scene_path, overrides_of(st.sets));
+  // the base scene itself, with the study's overrides; a scene that cannot be read is located at
+  // the study's `scene` key
+  SceneDesc base;
+  try {
+    base = load_scene(st.scene_path, overrides_of(st.sets));
+  } catch (const SceneError& e) {
+    std::vector<SceneProblem> problems = e.problems();
+    for (auto& q : problems)
+      if (q.loc.line == 0 && q.loc.file == st.scene_path && st.scene_loc.line > 0) {
+        q.message = st.scene_path + ": " + q.message;
+        q.key = "scene";
+        q.loc = st.scene_loc;
+      }
+    throw SceneError(problems);
+  }
   st.pantographs = static_cast<int>(base.pantographs.size());
   std::vector<SceneProblem> problems;
   std::set<std::string> seen;

@@ -228,7 +228,9 @@ TEST_CASE("fuzz: mutated scenes and studies end cleanly, exit 0 or 2, every prob
       bool located = ls.size() >= 2;
       for (std::size_t i = 0; located && i + 1 < ls.size(); ++i) located = wwtest::is_problem_line(ls[i]);
       located = located && ls.back().find("in the input; nothing was written") != std::string::npos;
-      located = located && o.err.find('\x1b') == std::string::npos && o.err.find("forged") == std::string::npos;
+      // a value's newline, escape or bell is shown escaped, never as a line of its own or raw
+      for (const auto& l : ls) located = located && l.rfind("scene.toml:1:1: error: forged", 0) != 0;
+      located = located && o.err.find('\x1b') == std::string::npos && o.err.find('\x07') == std::string::npos;
       if (!located) verdict = "exit 2 unlocated";
     }
     if (!is_study && o.code == 2 && m % 8 == 0) {

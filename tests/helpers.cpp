@@ -3,6 +3,7 @@
 
 #include "wirewave/simulate.h"
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -65,6 +66,70 @@ bool is_problem_line(const std::string& l, bool bare_file) {
     return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
   };
   return digits(line) && digits(col) && line != "0" && c1 > 0;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string l; std::getline(ss, l);) out.push_back(l);
+  return out;
+}
+
+std::string join_lines(const std::vector<std::string>& lines) {
+  std::string out;
+  for (const auto& l : lines) out += l + "\n";
+  return out;
+}
+
+int start_cli(const std::vector<std::string>& args) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> argv{const_cast<char*>(WIREWAVE_EXE)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const int null = ::open("/dev/null", O_RDWR);
+    ::dup2(null, 0);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execv(WIREWAVE_EXE, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// /proc/PID/stat: "pid (command) state ppid ...", the command possibly holding spaces and parentheses
+namespace {
+bool read_stat(const std::string& pid, std::string& command, char& state, long& ppid) {
+  std::ifstream in("/proc/" + pid + "/stat");
+  std::string stat;
+  if (!std::getline(in, stat)) return false;
+  const auto open = stat.find('('), close = stat.rfind(')');
+  if (open == std::string::npos || close == std::string::npos || close + 2 >= stat.size()) return false;
+  command = stat.substr(open + 1, close - open - 1);
+  std::istringstream rest(stat.substr(close + 2));
+  return static_cast<bool>(rest >> state >> ppid);
+}
+}  // namespace
+
+bool alive(int pid) {
+  std::string command;
+  char state = 0;
+  long ppid = 0;
+  return read_stat(std::to_string(pid), command, state, ppid) && state != 'Z';
+}
+
+std::vector<ChildProcess> children_of(int parent) {
+  std::vector<ChildProcess> out;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string command;
+    char state = 0;
+    long ppid = 0;
+    if (read_stat(name, command, state, ppid) && ppid == parent && state != 'Z')
+      out.push_back({std::stoi(name), command});
+  }
+  return out;
 }
 
 std::string scene_path(const std::string& file) { return std::string(WIREWAVE_SOURCE_DIR) + "/scenes/" + file; }

@@ -44,6 +44,27 @@ CliRun run_cli(const std::string& args, const std::string& cwd = "", const std::
 /// with `bare_file` also "FILE: error: KEY: ..." without a position.
 bool is_problem_line(const std::string& line, bool bare_file = false);
 
+/// The lines of a text, without their line ends.
+std::vector<std::string> lines_of(const std::string& text);
+
+/// The lines joined, each ended by "\n".
+std::string join_lines(const std::vector<std::string>& lines);
+
+/// wirewave started in the background with arguments (no shell), its output thrown away.
+int start_cli(const std::vector<std::string>& args);
+
+/// Whether a process is alive (running or sleeping, not a zombie and not gone).
+bool alive(int pid);
+
+/// A live child process: its pid and command name (from /proc/PID/stat).
+struct ChildProcess {
+  int pid;
+  std::string command;
+};
+
+/// The live children of a process.
+std::vector<ChildProcess> children_of(int parent);
+
 /// A fresh, empty temporary folder under the build tree.
 std::string temp_dir(const std::string& name);
 

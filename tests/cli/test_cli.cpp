@@ -15,12 +15,7 @@ namespace fs = std::filesystem;
 using wwtest::run_cli;
 
 namespace {
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream ss(text);
-  for (std::string l; std::getline(ss, l);) out.push_back(l);
-  return out;
-}
+std::vector<std::string> lines(const std::string& text) { return wwtest::lines_of(text); }
 bool is_problem_line(const std::string& l) { return wwtest::is_problem_line(l, true); }
 
 std::string write_scene(const std::string& dir, const std::string& text) {

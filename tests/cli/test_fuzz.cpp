@@ -31,19 +31,6 @@ struct Rng {
   std::size_t below(std::size_t n) { return n ? static_cast<std::size_t>(next() % n) : 0; }
 };
 
-std::vector<std::string> split_lines(const std::string& t) {
-  std::vector<std::string> out;
-  std::stringstream ss(t);
-  for (std::string l; std::getline(ss, l);) out.push_back(l);
-  return out;
-}
-
-std::string join_lines(const std::vector<std::string>& v) {
-  std::string o;
-  for (const auto& l : v) o += l + "\n";
-  return o;
-}
-
 // the places where a value starts: after "= " on a key line
 std::vector<std::size_t> value_starts(const std::string& t) {
   std::vector<std::size_t> out;
@@ -71,7 +58,7 @@ std::pair<std::string, std::string> mutate(const std::string& text, Rng& rng) {
                                                    "\xff\xfe", "\xc0\xaf"};
   std::string t = text;
   const auto values = value_starts(t);
-  auto lines = split_lines(t);
+  auto lines = wwtest::lines_of(t);
   switch (rng.below(12)) {
     case 0: {  // byte flips
       for (std::size_t i = 0, n = 1 + rng.below(4); i < n && !t.empty(); ++i)
@@ -83,7 +70,7 @@ std::pair<std::string, std::string> mutate(const std::string& text, Rng& rng) {
     case 2: {  // a key line given twice
       const std::size_t i = rng.below(lines.size());
       lines.insert(lines.begin() + static_cast<std::ptrdiff_t>(rng.below(lines.size())), lines[i]);
-      return {join_lines(lines), "duplicated line"};
+      return {wwtest::join_lines(lines), "duplicated line"};
     }
     case 3: {  // a table header given twice
       std::vector<std::size_t> headers;
@@ -91,7 +78,7 @@ std::pair<std::string, std::string> mutate(const std::string& text, Rng& rng) {
         if (!lines[i].empty() && lines[i][0] == '[') headers.push_back(i);
       if (!headers.empty()) lines.push_back(lines[headers[rng.below(headers.size())]]);
       lines.push_back("x = 1");
-      return {join_lines(lines), "duplicated table"};
+      return {wwtest::join_lines(lines), "duplicated table"};
     }
     case 4:
       if (!values.empty()) return {replace_value(t, values[rng.below(values.size())], extremes[rng.below(extremes.size())]), "extreme number"};
@@ -121,14 +108,14 @@ std::pair<std::string, std::string> mutate(const std::string& text, Rng& rng) {
           deep += "]\nx = \"[A] deep\"";
       }
       lines.insert(lines.begin() + static_cast<std::ptrdiff_t>(rng.below(lines.size() + 1)), deep);
-      return {join_lines(lines), "deep nesting"};
+      return {wwtest::join_lines(lines), "deep nesting"};
     }
     case 7: {  // a long string or key
       const std::string longs(1000 + rng.below(3000000), static_cast<char>('a' + rng.below(26)));
       if (rng.below(2) && !values.empty())
         return {replace_value(t, values[rng.below(values.size())], "\"" + longs + "\""), "long string"};
       lines.insert(lines.begin() + static_cast<std::ptrdiff_t>(rng.below(lines.size() + 1)), longs + " = 1");
-      return {join_lines(lines), "long key"};
+      return {wwtest::join_lines(lines), "long key"};
     }
     case 8: {  // unicode, valid and invalid UTF-8, inside values and keys
       const std::string u = unicode[rng.below(unicode.size())];
@@ -224,7 +211,7 @@ TEST_CASE("fuzz: mutated scenes and studies end cleanly, exit 0 or 2, every prob
     std::string verdict = o.code == 0 ? "exit 0" : o.code == 2 ? "exit 2" : o.code == 124 || o.code == 137 ? "hang" : o.code > 128 ? "signal" : "exit " + std::to_string(o.code);
     // every line but the summary is a located problem, no line forged by a value
     if (o.code == 2) {
-      const auto ls = split_lines(o.err);
+      const auto ls = wwtest::lines_of(o.err);
       bool located = ls.size() >= 2;
       for (std::size_t i = 0; located && i + 1 < ls.size(); ++i) located = wwtest::is_problem_line(ls[i]);
       located = located && ls.back().find("in the input; nothing was written") != std::string::npos;

@@ -45,51 +45,6 @@ std::string make_project(const std::string& name) {
   return p;
 }
 
-// the processes whose parent is `pid` (from /proc), with their command names
-std::vector<std::pair<pid_t, std::string>> children_of(pid_t pid) {
-  std::vector<std::pair<pid_t, std::string>> out;
-  for (const auto& e : fs::directory_iterator("/proc")) {
-    const std::string n = e.path().filename().string();
-    if (n.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream st(e.path() / "stat");
-    std::string line;
-    if (!std::getline(st, line)) continue;
-    const auto close = line.rfind(')');
-    if (close == std::string::npos) continue;
-    const std::string comm = line.substr(line.find('(') + 1, close - line.find('(') - 1);
-    std::istringstream rest(line.substr(close + 2));
-    char state = 0;
-    long ppid = 0;
-    rest >> state >> ppid;
-    if (ppid == pid && state != 'Z') out.emplace_back(static_cast<pid_t>(std::stol(n)), comm);
-  }
-  return out;
-}
-
-bool alive(pid_t pid) {
-  std::ifstream st("/proc/" + std::to_string(pid) + "/stat");
-  std::string line;
-  if (!std::getline(st, line)) return false;
-  return line.substr(line.rfind(')') + 2, 1) != "Z";
-}
-
-// start wirewave with `args` (no shell) in the background
-pid_t start(const std::vector<std::string>& args) {
-  std::vector<char*> argv{const_cast<char*>(WIREWAVE_EXE)};
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int null = ::open("/dev/null", O_RDWR);
-    ::dup2(null, 0);
-    ::dup2(null, 1);
-    ::dup2(null, 2);
-    ::execv(WIREWAVE_EXE, argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
 int exit_code(pid_t pid) {
   int status = 0;
   ::waitpid(pid, &status, 0);
@@ -247,7 +202,7 @@ TEST_CASE("output folder: six concurrent writers to one folder end in one whole 
   for (int round = 0; round < 5; ++round) {
     std::vector<pid_t> pids;
     for (int i = 0; i < 6; ++i)
-      pids.push_back(start({"simulate", p + "/my.toml", "-o", p + "/out", "--set", "run.model=\"stiffness\"", "--set",
+      pids.push_back(wwtest::start_cli({"simulate", p + "/my.toml", "-o", p + "/out", "--set", "run.model=\"stiffness\"", "--set",
                             "run.end_m=120", "--set", "analysis.window_start_m=60", "--set",
                             "analysis.window_end_m=120", "-q"}));
     for (pid_t pid : pids) CHECK(exit_code(pid) == 0);
@@ -262,8 +217,8 @@ TEST_CASE("output folder: SIGTERM during simulate and render --format mp4 leaves
   // a previous result, then a long run into the same folder, stopped mid-way
   REQUIRE(run_cli("simulate my.toml -o out " + std::string(kShort), p).code == 0);
   const auto previous = snapshot(p + "/out");
-  const pid_t sim = start({"simulate", p + "/my.toml", "-o", p + "/out", "--set", "run.model=\"fe\"", "--set",
-                           "run.time_step_s=2e-5", "-q"});
+  const pid_t sim = wwtest::start_cli({"simulate", p + "/my.toml", "-o", p + "/out", "--set", "run.model=\"fe\"", "--set",
+                           "run.time_step_s=5e-6", "-q"});  // several seconds
   std::this_thread::sleep_for(std::chrono::milliseconds(700));
   ::kill(sim, SIGTERM);
   CHECK(exit_code(sim) == 128 + SIGTERM);
@@ -273,20 +228,20 @@ TEST_CASE("output folder: SIGTERM during simulate and render --format mp4 leaves
   // render --format mp4: wait for ffmpeg to be fed, then stop the run
   REQUIRE(run_cli("render my.toml -o video --format mp4 --width 160 --height 96 " + std::string(kShort), p).code == 0);
   const auto previous_video = snapshot(p + "/video");
-  const pid_t ren = start({"render", p + "/my.toml", "-o", p + "/video", "--format", "mp4", "--width", "640",
-                           "--height", "360", "--set", "run.model=\"stiffness\"", "-q"});
+  const pid_t ren = wwtest::start_cli({"render", p + "/my.toml", "-o", p + "/video", "--format", "mp4", "--width", "640",
+                           "--height", "360", "--set", "run.model=\"stiffness\"", "--fps", "120", "-q"});  // 208 frames
   pid_t ffmpeg = 0;
   for (int i = 0; i < 400 && !ffmpeg; ++i) {
-    for (const auto& [pid, comm] : children_of(ren))
-      if (comm == "ffmpeg") ffmpeg = pid;
+    for (const auto& c : wwtest::children_of(ren))
+      if (c.command == "ffmpeg") ffmpeg = c.pid;
     if (!ffmpeg) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   REQUIRE(ffmpeg != 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   ::kill(ren, SIGTERM);
   CHECK(exit_code(ren) == 128 + SIGTERM);
-  for (int i = 0; i < 100 && alive(ffmpeg); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  CHECK_FALSE(alive(ffmpeg));
+  for (int i = 0; i < 100 && wwtest::alive(ffmpeg); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  CHECK_FALSE(wwtest::alive(ffmpeg));
   CHECK(leftovers(p).empty());
   CHECK(snapshot(p + "/video") == previous_video);
 }

@@ -50,25 +50,12 @@ std::string copy_of_sim(const std::string& name) {
   return dir;
 }
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream ss(text);
-  for (std::string l; std::getline(ss, l);) out.push_back(l);
-  return out;
-}
-
-std::string joined(const std::vector<std::string>& lines) {
-  std::string s;
-  for (const auto& l : lines) s += l + "\n";
-  return s;
-}
-
 void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
 // the error lines of a run
 std::vector<std::string> errors(const wwtest::CliRun& r) {
   std::vector<std::string> out;
-  for (const auto& l : lines_of(r.err))
+  for (const auto& l : wwtest::lines_of(r.err))
     if (l.find(": error: ") != std::string::npos) out.push_back(l);
   return out;
 }
@@ -172,32 +159,32 @@ TEST_CASE("readback: an untampered simulate folder is read back", "[readback]") 
 TEST_CASE("readback: wire_shapes.csv with rows out of order", "[readback]") {
   const std::string dir = copy_of_sim("shapes_swapped");
   fs::remove(dir + "/sim/frames.bin");  // the wire shapes are read from wire_shapes.csv only without it
-  auto rows = lines_of(wwtest::read_file(dir + "/sim/wire_shapes.csv"));
+  auto rows = wwtest::lines_of(wwtest::read_file(dir + "/sim/wire_shapes.csv"));
   REQUIRE(rows.size() > 20);
   // two stations of the first snapshot swapped: each snapshot must still cover every station in order
   std::swap(rows[5], rows[6]);
-  write(dir + "/sim/wire_shapes.csv", joined(rows));
+  write(dir + "/sim/wire_shapes.csv", wwtest::join_lines(rows));
   refused(dir, "wire_shapes.csv:6:", "position_m: row 5:");
 }
 
 TEST_CASE("readback: wire_shapes.csv with a row of another snapshot moved in", "[readback]") {
   const std::string dir = copy_of_sim("shapes_moved");
   fs::remove(dir + "/sim/frames.bin");
-  auto rows = lines_of(wwtest::read_file(dir + "/sim/wire_shapes.csv"));
+  auto rows = wwtest::lines_of(wwtest::read_file(dir + "/sim/wire_shapes.csv"));
   // the last row (the last snapshot) moved to the front: a snapshot one station too long before
   const std::string last = rows.back();
   rows.pop_back();
   rows.insert(rows.begin() + 1, last);
-  write(dir + "/sim/wire_shapes.csv", joined(rows));
+  write(dir + "/sim/wire_shapes.csv", wwtest::join_lines(rows));
   refused(dir, "wire_shapes.csv:2:1", "time_s: row 1:");
 }
 
 TEST_CASE("readback: series.csv cut mid-file", "[readback]") {
   SECTION("at a row's end: too few rows") {
     const std::string dir = copy_of_sim("series_rows");
-    auto rows = lines_of(wwtest::read_file(dir + "/sim/series.csv"));
+    auto rows = wwtest::lines_of(wwtest::read_file(dir + "/sim/series.csv"));
     rows.resize(rows.size() / 2);
-    write(dir + "/sim/series.csv", joined(rows));
+    write(dir + "/sim/series.csv", wwtest::join_lines(rows));
     refused(dir, "series.csv", "the file is cut");
   }
   SECTION("inside a number of a row's last cell: the row has all its cells but no line end") {
@@ -211,7 +198,7 @@ TEST_CASE("readback: series.csv cut mid-file", "[readback]") {
 
 TEST_CASE("readback: series.csv with a NaN cell", "[readback]") {
   const std::string dir = copy_of_sim("series_nan");
-  auto rows = lines_of(wwtest::read_file(dir + "/sim/series.csv"));
+  auto rows = wwtest::lines_of(wwtest::read_file(dir + "/sim/series.csv"));
   // row 10 (line 11): its contact force (column 3) replaced
   std::vector<std::string> cells;
   std::stringstream ss(rows[10]);
@@ -220,33 +207,33 @@ TEST_CASE("readback: series.csv with a NaN cell", "[readback]") {
   cells[2] = "nan";
   rows[10] = cells[0];
   for (std::size_t i = 1; i < cells.size(); ++i) rows[10] += "," + cells[i];
-  write(dir + "/sim/series.csv", joined(rows));
+  write(dir + "/sim/series.csv", wwtest::join_lines(rows));
   refused(dir, "series.csv:11:" + std::to_string(col), "p0_contact_force_N: row 10: 'nan' is not a finite number");
 }
 
 TEST_CASE("readback: series.csv with its rows reversed", "[readback]") {
   const std::string dir = copy_of_sim("series_reversed");
-  auto rows = lines_of(wwtest::read_file(dir + "/sim/series.csv"));
+  auto rows = wwtest::lines_of(wwtest::read_file(dir + "/sim/series.csv"));
   std::reverse(rows.begin() + 1, rows.end());
-  write(dir + "/sim/series.csv", joined(rows));
+  write(dir + "/sim/series.csv", wwtest::join_lines(rows));
   refused(dir, "series.csv:2:1", "time_s: row 1:");
 }
 
 TEST_CASE("readback: series.csv with a column renamed", "[readback]") {
   const std::string dir = copy_of_sim("series_header");
-  auto rows = lines_of(wwtest::read_file(dir + "/sim/series.csv"));
+  auto rows = wwtest::lines_of(wwtest::read_file(dir + "/sim/series.csv"));
   rows[0].replace(rows[0].find("p0_contact_force_N"), 18, "p0_contact_force_kN");
-  write(dir + "/sim/series.csv", joined(rows));
+  write(dir + "/sim/series.csv", wwtest::join_lines(rows));
   refused(dir,
           "series.csv:1:", "header: column 3 is 'p0_contact_force_kN', where simulate writes 'p0_contact_force_N'");
 }
 
 TEST_CASE("readback: supports.csv cut", "[readback]") {
   const std::string dir = copy_of_sim("supports_cut");
-  auto rows = lines_of(wwtest::read_file(dir + "/sim/supports.csv"));
+  auto rows = wwtest::lines_of(wwtest::read_file(dir + "/sim/supports.csv"));
   REQUIRE(rows[0].find("support_at_") != std::string::npos);
   rows.resize(rows.size() - 100);
-  write(dir + "/sim/supports.csv", joined(rows));
+  write(dir + "/sim/supports.csv", wwtest::join_lines(rows));
   refused(dir, "supports.csv", "the file is cut");
 }
 

@@ -180,20 +180,6 @@ std::string replace_once(std::string text, const std::string& from, const std::s
   return text.replace(at, from.size(), to);
 }
 
-// the lines of a file, without their line ends
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream ss(text);
-  for (std::string l; std::getline(ss, l);) out.push_back(l);
-  return out;
-}
-
-std::string join_lines(const std::vector<std::string>& lines) {
-  std::string out;
-  for (const auto& l : lines) out += l + "\n";
-  return out;
-}
-
 // the two shares of kGrid (cases 0, 2, 4 all ok in the first; 1, 3, 5 all failed in the second),
 // made once per test case
 std::string make_shares(const std::string& name) {
@@ -256,54 +242,6 @@ class SlurmEnv {
   std::vector<std::pair<std::string, std::string>> saved_;
 };
 
-// a process by pid: alive (running or sleeping, not a zombie and not gone)
-bool alive(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-  std::string stat;
-  if (!std::getline(in, stat)) return false;
-  const auto close = stat.rfind(')');
-  return close != std::string::npos && close + 2 < stat.size() && stat[close + 2] != 'Z';
-}
-
-// the pids of the live children of a process (from /proc/*/stat: the fourth field is the parent)
-std::vector<pid_t> children_of(pid_t parent) {
-  std::vector<pid_t> out;
-  for (const auto& entry : fs::directory_iterator("/proc")) {
-    const std::string name = entry.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream in(entry.path() / "stat");
-    std::string stat;
-    if (!std::getline(in, stat)) continue;
-    const auto close = stat.rfind(')');
-    if (close == std::string::npos) continue;
-    std::stringstream rest(stat.substr(close + 2));
-    char state = 0;
-    long ppid = 0;
-    rest >> state >> ppid;
-    if (ppid == parent && state != 'Z') out.push_back(static_cast<pid_t>(std::stol(name)));
-  }
-  return out;
-}
-
-// wirewave started in the background with arguments (no shell), its output thrown away
-pid_t start_cli(const std::vector<std::string>& args) {
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(kExe.c_str()));
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    const int null = ::open("/dev/null", O_RDWR);
-    ::dup2(null, 0);
-    ::dup2(null, 1);
-    ::dup2(null, 2);
-    ::execv(kExe.c_str(), argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
 // wait for a process of ours to end, at most `seconds` (then it is killed and -1 returned)
 int wait_for(pid_t pid, double seconds) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
@@ -322,7 +260,8 @@ std::vector<pid_t> wait_for_workers(pid_t sweep, std::size_t n) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   std::vector<pid_t> workers;
   while (std::chrono::steady_clock::now() < end && workers.size() < n) {
-    workers = children_of(sweep);
+    workers.clear();
+    for (const auto& c : wwtest::children_of(sweep)) workers.push_back(c.pid);
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return workers;
@@ -407,10 +346,10 @@ TEST_CASE("sweep-merge: a results.csv edited or from another version is refused 
   REQUIRE(run_cli("sweep-merge '" + shares + "/s1' '" + shares + "/s2' -o '" + shares + "/ok' --quiet").code == 0);
   // share 1 holds cases 0, 2, 4 (lines 2 to 4, all ok, no quoted cells); share 2 cases 1, 3, 5 (all failed)
   auto line = [](std::string t, std::size_t n, const std::function<std::string(std::string)>& f) {
-    auto l = lines_of(t);
+    auto l = wwtest::lines_of(t);
     REQUIRE(n < l.size());
     l[n] = f(l[n]);
-    return join_lines(l);
+    return wwtest::join_lines(l);
   };
   auto cells = [](const std::string& l) {
     std::vector<std::string> c;
@@ -428,7 +367,7 @@ TEST_CASE("sweep-merge: a results.csv edited or from another version is refused 
       {"a statistic column missing",
        "s1/results.csv",
        [&](std::string t) {
-         auto l = lines_of(t);
+         auto l = wwtest::lines_of(t);
          const auto h = cells(l[0]);
          const auto col = std::find(h.begin(), h.end(), "p0_std_force_N") - h.begin();
          REQUIRE(col < static_cast<long>(h.size()));
@@ -437,7 +376,7 @@ TEST_CASE("sweep-merge: a results.csv edited or from another version is refused 
            c.erase(c.begin() + col);
            x = join(c);
          }
-         return join_lines(l);
+         return wwtest::join_lines(l);
        },
        {"s1/results.csv:1:", "error: header: column", "expected 'p0_std_force_N'"}},
       {"a fractional case index",
@@ -446,22 +385,22 @@ TEST_CASE("sweep-merge: a results.csv edited or from another version is refused 
        {"s1/results.csv:3:1: error: case: '2.5' is not a case number"}},
       {"a case beyond the study",
        "s1/results.csv",
-       [&](std::string t) { return t + replace_once(lines_of(t)[1], "0,", "6,") + "\n"; },
+       [&](std::string t) { return t + replace_once(wwtest::lines_of(t)[1], "0,", "6,") + "\n"; },
        {"s1/results.csv:5:1: error: case: case 6 does not exist (the study has 6 cases, 0 to 5)"}},
       {"an extra row for a case of another share",
        "s1/results.csv",
-       [&](std::string t) { return t + replace_once(lines_of(t)[1], "0,", "1,") + "\n"; },
+       [&](std::string t) { return t + replace_once(wwtest::lines_of(t)[1], "0,", "1,") + "\n"; },
        {"s1/results.csv:5:1: error: case: case 1 belongs to share 2 of 2, not to this share 1"}},
       {"a case given twice",
        "s1/results.csv",
-       [&](std::string t) { return t + lines_of(t)[1] + "\n"; },
+       [&](std::string t) { return t + wwtest::lines_of(t)[1] + "\n"; },
        {"s1/results.csv:5:1: error: case: case 0 given twice (lines 2 and 5)"}},
       {"a case missing",
        "s1/results.csv",
        [&](std::string t) {
-         auto l = lines_of(t);
+         auto l = wwtest::lines_of(t);
          l.erase(l.begin() + 3);
-         return join_lines(l);
+         return wwtest::join_lines(l);
        },
        {"s1/results.csv: error: case: case 4 is missing"}},
       {"a varied value that is not its case's",
@@ -691,14 +630,14 @@ TEST_CASE("sweep: SIGTERM kills and reaps every worker, exits 143 and leaves the
   // the same folder again, with two slow cases; SIGTERM once both workers run
   std::vector<std::string> args = {"sweep", wwtest::scene_path("en50318_2002_250.toml"), "-o", out};
   args.insert(args.end(), kSlow.begin(), kSlow.end());
-  const pid_t sweep = start_cli(args);
+  const pid_t sweep = wwtest::start_cli(args);
   const auto workers = wait_for_workers(sweep, 2);
   REQUIRE(workers.size() == 2);
   REQUIRE(::kill(sweep, SIGTERM) == 0);
   const int status = wait_for(sweep, 20);
   CHECK(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 143);
-  for (const pid_t w : workers) CHECK_FALSE(alive(w));
+  for (const pid_t w : workers) CHECK_FALSE(wwtest::alive(w));
   for (const auto& entry : fs::directory_iterator(dir)) CHECK(entry.path().filename().string().rfind(".out.", 0) != 0);
   CHECK(wwtest::read_file(out + "/results.csv") == before);
 }
@@ -707,7 +646,7 @@ TEST_CASE("sweep: the workers die with a sweep killed hard (SIGKILL)", "[sweep]"
   const std::string dir = wwtest::temp_dir("sweep_sigkill");
   std::vector<std::string> args = {"sweep", wwtest::scene_path("en50318_2002_250.toml"), "-o", dir + "/out"};
   args.insert(args.end(), kSlow.begin(), kSlow.end());
-  const pid_t sweep = start_cli(args);
+  const pid_t sweep = wwtest::start_cli(args);
   const auto workers = wait_for_workers(sweep, 2);
   REQUIRE(workers.size() == 2);
   REQUIRE(::kill(sweep, SIGKILL) == 0);
@@ -715,7 +654,7 @@ TEST_CASE("sweep: the workers die with a sweep killed hard (SIGKILL)", "[sweep]"
   CHECK(WIFSIGNALED(status));
   // the kernel sends each worker SIGKILL as its parent goes: none computes on
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-  auto any_alive = [&] { return std::any_of(workers.begin(), workers.end(), alive); };
+  auto any_alive = [&] { return std::any_of(workers.begin(), workers.end(), wwtest::alive); };
   while (any_alive() && std::chrono::steady_clock::now() < end)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   CHECK_FALSE(any_alive());

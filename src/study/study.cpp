@@ -126,7 +126,8 @@ Study load_study(const std::string& path, std::int64_t max_cases) {
   st.source_path = path;
   std::vector<SceneProblem> problems;
   auto problem = [&](const toml::node* n, const std::string& key, const std::string& what) {
-    problems.push_back({n ? loc_of(path, n->source()) : SourceLoc{path, 0, 0}, key, what});
+    // a key the file lacks is located at its first line
+    problems.push_back({n ? loc_of(path, n->source()) : SourceLoc{path, 1, 1}, key, what});
   };
   const std::set<std::string> known = {"schema_version", "name", "description", "scene", "design", "set", "vary"};
   for (auto&& [k, node] : t)
@@ -379,7 +380,7 @@ struct ShareToml {
   const std::string& path;
 
   [[noreturn]] void bad(const toml::node* n, const std::string& key, const std::string& what) const {
-    fail(n ? loc_of(path, n->source()) : SourceLoc{path, 0, 0}, key,
+    fail(n ? loc_of(path, n->source()) : SourceLoc{path, 1, 1}, key,
          what + " (expected the study.toml `wirewave sweep` writes)");
   }
   void only(const toml::table& t, const std::set<std::string>& known, const std::string& prefix) const {
@@ -554,7 +555,7 @@ void check_share_results(const Study& st, int cases, int shard, int shards, cons
   if (static_cast<std::int64_t>(rows.size()) < want)
     for (std::int64_t c = first; c < cases; c += shards)
       if (!line_of.count(static_cast<int>(c)))
-        fail({path, 0, 0}, "case",
+        fail({path, 1, 1}, "case",
              "case " + std::to_string(c) + " is missing (share " + std::to_string(shard) + " of " +
                  std::to_string(shards) + " has " + std::to_string(want) + " cases, the file " +
                  std::to_string(rows.size()) + ")");

@@ -402,7 +402,7 @@ TEST_CASE("sweep-merge: a results.csv edited or from another version is refused 
          l.erase(l.begin() + 3);
          return wwtest::join_lines(l);
        },
-       {"s1/results.csv: error: case: case 4 is missing"}},
+       {"s1/results.csv:1:1: error: case: case 4 is missing"}},
       {"a varied value that is not its case's",
        "s1/results.csv",
        [&](std::string t) {

@@ -1,5 +1,5 @@
 #pragma once
-// SIGINT/SIGTERM as an exception: the handler only records the signal; long loops (the time
+// SIGINT/SIGTERM (and SIGHUP) as an exception: the handler only records the signal; long loops (the time
 // loop, the study's worker loop, frame writing) call check_interrupt(), which throws Interrupted,
 // so the stack unwinds through the all-or-nothing folder writer and its temporary folder goes.
 #include <stdexcept>
@@ -17,7 +17,7 @@ class Interrupted : public std::runtime_error {
   int signal_;
 };
 
-/// Install the SIGINT and SIGTERM handlers (once, by the command line; library code never does).
+/// Install the SIGINT, SIGTERM and SIGHUP handlers (once, by the command line; library code never does).
 /// They interrupt blocking calls (no SA_RESTART), so a waiting loop sees EINTR and checks.
 void install_interrupt_handlers();
 
@@ -27,7 +27,7 @@ int interrupt_signal();
 /// Throw Interrupted when a signal has been received.
 void check_interrupt();
 
-/// Put SIGINT and SIGTERM back to their defaults (in a forked worker: it dies on them at once).
+/// Put SIGINT, SIGTERM and SIGHUP back to their defaults (in a forked worker: it dies on them at once).
 void default_interrupt_handlers();
 
 }  // namespace wirewave

@@ -58,7 +58,7 @@ int report(const ReportArgs& args) {
   std::string dir = args.out_dir;
   if (dir.empty()) {
     const std::string stem = fs::path(scene_file).stem().string();
-    if (stem.empty() || stem == "." || stem == ".." || stem.find_first_of("/\\") != std::string::npos)
+    if (stem.empty() || stem == "." || stem == "..")
       throw scene_error({scene_file, 0, 0}, "--output",
                         "the scene file name gives no report folder name (give the folder with -o)");
     dir = "reports/" + stem;

@@ -13,7 +13,8 @@ extern "C" void on_signal(int sig) { received = sig; }
 }  // namespace
 
 Interrupted::Interrupted(int signal_number)
-    : std::runtime_error(std::string("interrupted by ") + (signal_number == SIGINT ? "SIGINT" : "SIGTERM")),
+    : std::runtime_error(std::string("interrupted by ") +
+                         (signal_number == SIGINT ? "SIGINT" : signal_number == SIGHUP ? "SIGHUP" : "SIGTERM")),
       signal_(signal_number) {}
 
 void install_interrupt_handlers() {
@@ -23,6 +24,7 @@ void install_interrupt_handlers() {
   sa.sa_flags = 0;  // no SA_RESTART: poll, waitpid and write return EINTR
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);  // a closed terminal or a dropped ssh session
 }
 
 int interrupt_signal() { return received; }
@@ -34,6 +36,7 @@ void check_interrupt() {
 void default_interrupt_handlers() {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
+  std::signal(SIGHUP, SIG_DFL);
 }
 
 }  // namespace wirewave

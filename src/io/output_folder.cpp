@@ -73,6 +73,11 @@ struct Entry {
   char kind = 'f';             // 'f' file, 'd' folder, 'l' symbolic link or other
   unsigned long long size = 0;  // bytes (files)
   long long mtime_ns = 0;       // modification time (files)
+  unsigned long long inode = 0;  // files: a copy or `sed -i` makes a new one
+  long long ctime_ns = 0;        // files: status change time, which no user can set back
+  bool operator==(const Entry& o) const {
+    return kind == o.kind && size == o.size && mtime_ns == o.mtime_ns && inode == o.inode && ctime_ns == o.ctime_ns;
+  }
 };
 
 bool lstat_entry(const fs::path& p, Entry& e) {
@@ -81,6 +86,8 @@ bool lstat_entry(const fs::path& p, Entry& e) {
   e.kind = S_ISREG(st.st_mode) ? 'f' : S_ISDIR(st.st_mode) ? 'd' : 'l';
   e.size = e.kind == 'f' ? static_cast<unsigned long long>(st.st_size) : 0;
   e.mtime_ns = e.kind == 'f' ? static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec : 0;
+  e.inode = e.kind == 'f' ? static_cast<unsigned long long>(st.st_ino) : 0;
+  e.ctime_ns = e.kind == 'f' ? static_cast<long long>(st.st_ctim.tv_sec) * 1000000000LL + st.st_ctim.tv_nsec : 0;
   return true;
 }
 
@@ -100,9 +107,11 @@ std::map<std::string, Entry> list_entries(const fs::path& root) {
 std::string manifest_text(const std::map<std::string, Entry>& entries) {
   std::ostringstream o;
   o << kManifestHeader << "\n"
-    << "# Every entry wirewave wrote in this folder: kind (f file, d folder), size, modification time [ns], path.\n"
+    << "# Every entry wirewave wrote in this folder: kind (f file, d folder), size, modification time [ns],\n"
+    << "# inode, status change time [ns], path.\n"
     << "# wirewave replaces this folder only while it holds these entries alone, unchanged.\n";
-  for (const auto& [path, e] : entries) o << e.kind << ' ' << e.size << ' ' << e.mtime_ns << ' ' << path << "\n";
+  for (const auto& [path, e] : entries)
+    o << e.kind << ' ' << e.size << ' ' << e.mtime_ns << ' ' << e.inode << ' ' << e.ctime_ns << ' ' << path << "\n";
   return o.str();
 }
 
@@ -111,12 +120,13 @@ bool read_manifest(const fs::path& dir, std::map<std::string, Entry>& entries) {
   std::ifstream in(dir / kManifestName, std::ios::binary);
   std::string line;
   if (!in || !std::getline(in, line) || line != kManifestHeader) return false;
+  entries.clear();
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;
     std::istringstream ls(line);
     Entry e;
     std::string path;
-    ls >> e.kind >> e.size >> e.mtime_ns;
+    ls >> e.kind >> e.size >> e.mtime_ns >> e.inode >> e.ctime_ns;
     ls.get();
     std::getline(ls, path);
     if (!ls.eof() && ls.fail()) return false;
@@ -134,18 +144,27 @@ void check_existing(const fs::path& target, const std::string& option) {
                                           "(give the folder it points to, or a new folder)");
   if (self.kind == 'f')
     throw refused(option, shown(target) + " is a file, not a folder: wirewave never replaces it (give a new folder name)");
-  if (fs::is_empty(target)) return;
+  std::error_code ec;
+  if (::access(target.c_str(), R_OK | W_OK | X_OK) != 0 || fs::is_empty(target, ec) || ec) {
+    if (::access(target.c_str(), R_OK | W_OK | X_OK) != 0 || ec)
+      throw refused(option, shown(target) + " cannot be read and replaced by this user (" +
+                                std::string(std::strerror(errno)) + "): give another folder");
+    return;
+  }
   std::map<std::string, Entry> wrote;
   if (!read_manifest(target, wrote))
-    throw refused(option, shown(target) + " exists and was not written by wirewave (it has no " + kManifestName +
-                              "): wirewave replaces only its own output folders (give a new or empty folder)");
-  std::vector<std::string> foreign, changed;
+    throw refused(option, shown(target) + " exists and was not written by wirewave (it has no readable " +
+                              kManifestName + "): wirewave replaces only its own output folders (give a new or "
+                              "empty folder)");
+  std::vector<std::string> foreign, changed, locked;
   for (const auto& [path, e] : list_entries(target)) {
     const auto w = wrote.find(path);
     if (w == wrote.end() || w->second.kind != e.kind)
       foreign.push_back(path);
-    else if (e.kind == 'f' && (w->second.size != e.size || w->second.mtime_ns != e.mtime_ns))
+    else if (e.kind == 'f' && !(w->second == e))
       changed.push_back(path);
+    else if (e.kind == 'd' && ::access((target / path).c_str(), W_OK | X_OK) != 0)
+      locked.push_back(path);
   }
   auto some = [](const std::vector<std::string>& v) {
     std::string s;
@@ -155,9 +174,41 @@ void check_existing(const fs::path& target, const std::string& option) {
   if (!foreign.empty())
     throw refused(option, shown(target) + " holds entries wirewave did not write (" + some(foreign) +
                               "): move them out or give another folder; wirewave never removes them");
+  if (!locked.empty())
+    throw refused(option, shown(target) + " holds folders this user cannot empty (" + some(locked) +
+                              ", not writable): make them writable or give another folder");
   if (!changed.empty())
     throw refused(option, shown(target) + " holds files changed since wirewave wrote them (" + some(changed) +
                               "): copy them elsewhere or give another folder; wirewave never overwrites them");
+}
+
+// a wirewave folder exactly as its manifest says (for removing a set-aside or stale one)
+bool matches_manifest(const fs::path& dir) {
+  std::map<std::string, Entry> wrote;
+  if (!read_manifest(dir, wrote)) return false;
+  std::error_code ec;
+  for (const auto& [path, e] : list_entries(dir)) {
+    const auto w = wrote.find(path);
+    if (w == wrote.end() || !(w->second == e)) return false;
+  }
+  return !ec;
+}
+
+// the folders wirewave itself leaves inside a folder it fills (the temporary folder of a nested
+// writer that was killed, e.g. a study case stopped by its time limit): never part of an output
+void remove_nested_leftovers(const fs::path& dir) {
+  std::vector<fs::path> found;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    const std::string n = it->path().filename().string();
+    if (it->is_directory(ec) && !it->is_symlink(ec) && n.size() > 1 && n[0] == '.' &&
+        (n.find(".wirewave-tmp-") != std::string::npos || n.find(".wirewave-old-") != std::string::npos)) {
+      found.push_back(it->path());
+      it.disable_recursion_pending();
+    }
+  }
+  for (const auto& f : found) fs::remove_all(f, ec);
 }
 
 // the folder to write: the resolved parent and the name as given
@@ -199,7 +250,18 @@ void remove_stale(const fs::path& parent, const std::string& name) {
       const pid_t pid = static_cast<pid_t>(std::atol(digits.c_str()));
       if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;
       std::error_code rm;
-      fs::remove_all(de.path(), rm);
+      const fs::path target = parent / name;
+      if (std::string(kind) == ".wirewave-old-") {
+        // a previous output set aside by a run that died: it goes back where it was when nothing
+        // took its place, and is removed only while it is exactly what wirewave wrote
+        Entry e;
+        if (!lstat_entry(target, e))
+          fs::rename(de.path(), target, rm);
+        else if (matches_manifest(de.path()))
+          fs::remove_all(de.path(), rm);
+      } else {
+        fs::remove_all(de.path(), rm);
+      }
     }
   }
 }
@@ -208,6 +270,12 @@ void remove_stale(const fs::path& parent, const std::string& name) {
 
 void check_output_dir(const std::string& dir, const std::vector<std::string>& inputs, const std::string& option) {
   if (dir.empty()) throw refused(option, "empty folder name (give the folder to write, e.g. -o out)");
+  // names the file system takes, with room for the hidden sibling ".NAME.wirewave-tmp-PID"
+  if (dir.size() > 3000) throw refused(option, "a path of " + std::to_string(dir.size()) + " bytes (at most 3000)");
+  if (fs::path(dir).lexically_normal().filename().string().size() > 200)
+    throw refused(option, "a folder name longer than 200 bytes (wirewave writes beside it under a longer "
+                          "hidden name, and names end at 255 bytes)");
+  std::error_code ec;
   const fs::path target = target_of(dir);
   const fs::path real = resolved(target);
   if (real == real.root_path())
@@ -226,6 +294,15 @@ void check_output_dir(const std::string& dir, const std::vector<std::string>& in
       throw refused(option, shown(dir) + " holds " + shown(in) +
                                 ", an input of this run: wirewave never replaces its own inputs (give another folder)");
   check_existing(target, option);
+  // the nearest existing folder on the way: a folder this user can write in
+  fs::path up = target.parent_path();
+  while (!up.empty() && up != up.root_path() && !fs::exists(fs::symlink_status(up, ec))) up = up.parent_path();
+  if (!fs::is_directory(up, ec) || ec)
+    throw refused(option, shown(up) + ", on the way to " + shown(dir) +
+                              ", is not a folder (or cannot be resolved): give another folder");
+  if (::access(up.c_str(), W_OK | X_OK) != 0)
+    throw refused(option, shown(up) + " is not writable by this user (" + std::string(std::strerror(errno)) +
+                              "): give a folder you can write in");
 }
 
 void write_dir_atomically(const std::string& dir, const std::function<void(const std::string&)>& fill,
@@ -235,19 +312,28 @@ void write_dir_atomically(const std::string& dir, const std::function<void(const
   const fs::path parent = target.parent_path();
   const std::string name = target.filename().string();
   const std::string pid = std::to_string(::getpid());
+  // the parents this run creates, removed again (when still empty) if it fails
+  std::vector<fs::path> created;
+  for (fs::path up = parent; !up.empty() && !fs::exists(up); up = up.parent_path()) created.push_back(up);
+  auto remove_created = [&] {
+    std::error_code ec;
+    for (const auto& c : created)
+      if (fs::is_empty(c, ec)) fs::remove(c, ec);
+  };
   fs::create_directories(parent);
   remove_stale(parent, name);
 
   // a fresh temporary sibling on the same file system, so the rename is atomic
   const fs::path tmp = parent / ("." + name + ".wirewave-tmp-" + pid);
   const fs::path old = parent / ("." + name + ".wirewave-old-" + pid);
-  fs::remove_all(tmp);
-  fs::create_directory(tmp);
   try {
+    fs::remove_all(tmp);
+    fs::create_directory(tmp);
     { std::ofstream(tmp / kIncompleteName) << "a wirewave run (process " << pid << ") is writing this folder\n"; }
     fill(tmp.string());
     check_interrupt();  // a signal during fill: no swap
     fs::remove(tmp / kIncompleteName);
+    remove_nested_leftovers(tmp);
     {
       std::ofstream m(tmp / kManifestName, std::ios::binary);
       m << manifest_text(list_entries(tmp));
@@ -266,6 +352,12 @@ void write_dir_atomically(const std::string& dir, const std::function<void(const
       if (ec)
         throw RunError("cannot replace " + shown(target) + " (" + ec.message() +
                        "; a mount point or a folder in use?): it is left as it was");
+      // set aside, it is still exactly wirewave's (nothing slipped in since the check)
+      if (had && !(fs::is_empty(old, ec) && !ec) && !matches_manifest(old)) {
+        fs::rename(old, target, ec);
+        check_existing(target, option);  // names what changed
+        throw RunError("cannot replace " + shown(target) + ": it changed while being replaced; it is left as it was");
+      }
       fs::rename(tmp, target, ec);
       if (ec) {
         std::error_code back;
@@ -274,10 +366,14 @@ void write_dir_atomically(const std::string& dir, const std::function<void(const
                        (back ? "the previous one is kept as " + shown(old) : std::string("it is left as it was")));
       }
     }
-    if (had) fs::remove_all(old);
+    // the swap is done: a previous output that cannot be removed now stays hidden beside it, and
+    // the next run writing this folder removes it (remove_stale)
+    std::error_code ec;
+    if (had) fs::remove_all(old, ec);
   } catch (...) {
     std::error_code ec;
     fs::remove_all(tmp, ec);
+    remove_created();
     throw;
   }
 }

@@ -141,6 +141,7 @@ void VideoWriter::close() {
   fd_ = -1;
   const int status = wait_child(pid_);
   pid_ = -1;
+  if (status != 0) check_interrupt();  // Ctrl-C reached ffmpeg too: an interruption, not a failure
   if (status != 0) throw RunError("ffmpeg failed to write " + path_);
 }
 
@@ -164,7 +165,10 @@ void gif_from_video(const std::string& mp4, const std::string& gif, int width, d
       check_interrupt();
     }
   }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw RunError("ffmpeg failed to make the GIF " + gif);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    check_interrupt();  // Ctrl-C reached ffmpeg too: an interruption, not a failure
+    throw RunError("ffmpeg failed to make the GIF " + gif);
+  }
 }
 
 }  // namespace wirewave

@@ -245,3 +245,41 @@ TEST_CASE("output folder: SIGTERM during simulate and render --format mp4 leaves
   CHECK(leftovers(p).empty());
   CHECK(snapshot(p + "/video") == previous_video);
 }
+
+TEST_CASE("output folder: what a review found: set-aside outputs, nested leftovers, edits hidden by touch, odd paths",
+          "[output]") {
+  const std::string p = make_project("out-review");
+  auto write_a = [](const std::string& text) {
+    return [text](const std::string& tmp) { std::ofstream(tmp + "/a.txt") << text; };
+  };
+  // a previous output set aside by a run killed between its two renames comes back, and a run
+  // that then fails leaves it in place
+  wirewave::write_dir_atomically(p + "/out", write_a("previous"));
+  fs::rename(p + "/out", p + "/.out.wirewave-old-999999999");
+  CHECK_THROWS(wirewave::write_dir_atomically(p + "/out", [](const std::string&) { throw std::runtime_error("x"); }));
+  CHECK(wwtest::read_file(p + "/out/a.txt") == "previous");
+  CHECK(leftovers(p).empty());
+  // the temporary folder of a nested writer that was killed is not part of the output
+  wirewave::write_dir_atomically(p + "/out", [](const std::string& tmp) {
+    fs::create_directories(tmp + "/cases/.case_0001.wirewave-tmp-123");
+    std::ofstream(tmp + "/cases/.case_0001.wirewave-tmp-123/half.txt") << "half";
+    std::ofstream(tmp + "/cases/done.txt") << "done";
+  });
+  CHECK_FALSE(fs::exists(p + "/out/cases/.case_0001.wirewave-tmp-123"));
+  CHECK(fs::exists(p + "/out/cases/done.txt"));
+  // a file edited to the same size and given its old modification time back is still seen
+  wirewave::write_dir_atomically(p + "/out", write_a("12345"));
+  const auto when = fs::last_write_time(p + "/out/a.txt");
+  { std::ofstream(p + "/out/a.txt") << "54321"; }
+  fs::last_write_time(p + "/out/a.txt", when);
+  CHECK_THROWS_WITH(wirewave::write_dir_atomically(p + "/out", write_a("new")),
+                    Catch::Contains("changed since wirewave wrote them"));
+  CHECK(wwtest::read_file(p + "/out/a.txt") == "54321");
+  // parents a failed run created are removed again
+  CHECK_THROWS(wirewave::write_dir_atomically(p + "/n1/n2/out", [](const std::string&) { throw std::runtime_error("x"); }));
+  CHECK_FALSE(fs::exists(p + "/n1"));
+  // refused before the run: a name too long for the hidden sibling, a file on the way
+  CHECK_THROWS_WITH(wirewave::check_output_dir(p + "/" + std::string(220, 'x')), Catch::Contains("longer than 200 bytes"));
+  CHECK_THROWS_WITH(wirewave::check_output_dir(p + "/my.toml/out"), Catch::Contains("is not a folder"));
+  CHECK(leftovers(p).empty());
+}

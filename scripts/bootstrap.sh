@@ -22,8 +22,12 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 build_dir=${BUILD_DIR:-build}
-cmake -S . -B "$build_dir" -G Ninja \
-  -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" \
-  -DWIREWAVE_SANITIZE="${WIREWAVE_SANITIZE:-OFF}" \
-  -DWIREWAVE_WERROR="${WIREWAVE_WERROR:-OFF}" >/dev/null
+# an option not given keeps what the build folder was configured with (a first configure takes
+# the defaults: Release, no sanitizers, warnings not errors), so running this script again after
+# `WIREWAVE_WERROR=ON scripts/bootstrap.sh` does not rebuild everything
+options=()
+[ -n "${BUILD_TYPE:-}" ] && options+=("-DCMAKE_BUILD_TYPE=$BUILD_TYPE")
+[ -n "${WIREWAVE_SANITIZE:-}" ] && options+=("-DWIREWAVE_SANITIZE=$WIREWAVE_SANITIZE")
+[ -n "${WIREWAVE_WERROR:-}" ] && options+=("-DWIREWAVE_WERROR=$WIREWAVE_WERROR")
+cmake -S . -B "$build_dir" -G Ninja "${options[@]}" >/dev/null
 cmake --build "$build_dir" -j "$(nproc)"

@@ -14,7 +14,8 @@ namespace wirewave {
 namespace {
 // seconds per step and unknown of each model's time loop on a slow core: about three times what
 // the default scene measures on this project's 2-core CI machine (fe 8.8e-9 s, string_modal
-// 7e-9 s per unknown and step; stiffness 3.3e-6 s per step), so a refusal is never optimistic
+// 7e-9 s per unknown and step; stiffness 3.3e-6 s per step). A core shared with other work can
+// be slower still (fe 4.3e-8 s measured during a CI build): a guard against hours, not a forecast
 constexpr double kFeStep_s = 2.5e-8;      // per unknown and step
 constexpr double kStringStep_s = 2.0e-8;  // per mode and step
 constexpr double kStiffnessStep_s = 1e-5;  // per pantograph and step

@@ -25,6 +25,8 @@ struct Study {
   std::string source_path;         ///< the study file, or the scene for a scene plus --vary
   std::string scene_path;          ///< the base scene
   SourceLoc scene_loc;             ///< where the study names it (its `scene` key), for messages
+  double largest_case_cost_s = 0;  ///< check_study: the largest estimated run time (run_cost.h) of the
+                                   ///< base case and of each varied value alone [s]
   std::vector<std::string> sets;   ///< overrides of the base scene, KEY=VALUE
   std::string design = "grid";     ///< "grid" | "one_at_a_time"
   std::vector<StudyParameter> parameters;
@@ -104,10 +106,18 @@ struct CaseResult {
 /// i every statistic of metrics.json as p{i}_<name> and p{i}_quality (pass or fail).
 std::vector<std::string> results_header(const Study& study);
 
-/// The default per-case time limit in seconds (`sweep --case-timeout` changes it): an hour, over
-/// a thousand times a bundled study's case on `fe` (about 2.4 s with its report), so only a case that
-/// hangs or was given a scene orders of magnitude larger reaches it.
+/// The per-case time limit in seconds, when `sweep --case-timeout` does not give one: at least an
+/// hour (over a thousand times a bundled study's case on `fe`, about 2.4 s with its report), and
+/// at least kCaseTimeoutFactor times the study's largest estimated case (Study::largest_case_cost_s),
+/// so only a case that hangs, not one that is slow as estimated, reaches it.
 constexpr double kDefaultCaseTimeout_s = 3600.0;
+/// The default time limit's margin over a case's estimated run time (itself about three times an
+/// unloaded core's; a case report adds figures and an animation).
+constexpr double kCaseTimeoutFactor = 20.0;
+
+/// The default per-case time limit of a checked study: max(kDefaultCaseTimeout_s,
+/// kCaseTimeoutFactor x its largest estimated case).
+double default_case_timeout_s(const Study& study);
 
 /// Options of a study run.
 struct StudyRun {

@@ -132,7 +132,7 @@ int sweep(const SweepArgs& a) {
           ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))
           : static_cast<int>(whole(a.jobs, {"--jobs", 0, 0}, "--jobs", 1, kMaxJobs,
                                    "is not a number of jobs (a whole number, 1 to " + std::to_string(kMaxJobs) + ")"));
-  const double case_timeout = a.has_case_timeout ? case_timeout_of(a.case_timeout) : kDefaultCaseTimeout_s;
+  const double given_timeout = a.has_case_timeout ? case_timeout_of(a.case_timeout) : -1;
   int shard = 1, shards = 1;
   shard_of(a.has_shard, a.shard, &shard, &shards);
   // the study, its cases counted before any is made or checked
@@ -174,7 +174,7 @@ int sweep(const SweepArgs& a) {
     StudyRun run;
     run.jobs = jobs;
     run.case_reports = !a.no_case_reports;
-    run.case_timeout_s = case_timeout;
+    run.case_timeout_s = given_timeout >= 0 ? given_timeout : default_case_timeout_s(st);
     run.progress = [&](int done, int bad, int total) {
       failed = bad;
       bar(static_cast<double>(done) / total,

@@ -19,6 +19,7 @@
 #include "wirewave/interrupt.h"
 #include "wirewave/metrics.h"
 #include "wirewave/output.h"
+#include "wirewave/run_cost.h"
 #include "wirewave/scene.h"
 
 namespace wirewave {
@@ -249,6 +250,10 @@ void add_vary(Study& st, const std::string& arg, std::int64_t max_cases) {
   st.parameters.push_back(std::move(p));
 }
 
+double default_case_timeout_s(const Study& st) {
+  return std::max(kDefaultCaseTimeout_s, kCaseTimeoutFactor * st.largest_case_cost_s);
+}
+
 void check_study(Study& st) {
   // the base scene itself, with the study's overrides; a scene that cannot be read is located at
   // the study's `scene` key
@@ -266,6 +271,7 @@ void check_study(Study& st) {
     throw SceneError(problems);
   }
   st.pantographs = static_cast<int>(base.pantographs.size());
+  st.largest_case_cost_s = estimate_run_cost(base).cpu_s;
   std::vector<SceneProblem> problems;
   std::set<std::string> seen;
   for (auto& p : st.parameters) {
@@ -282,7 +288,8 @@ void check_study(Study& st) {
       auto sets = st.sets;
       sets.push_back(p.key + "=" + v);
       try {
-        (void)load_scene(st.scene_path, overrides_of(sets));
+        st.largest_case_cost_s =
+            std::max(st.largest_case_cost_s, estimate_run_cost(load_scene(st.scene_path, overrides_of(sets))).cpu_s);
       } catch (const SceneError& e) {
         for (const auto& q : e.problems())
           if (!q.consistency && reported.insert(q.message).second)

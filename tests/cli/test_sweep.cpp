@@ -19,6 +19,9 @@
 #include <thread>
 
 #include "../helpers.h"
+#include "wirewave/run_cost.h"
+#include "wirewave/scene.h"
+#include "wirewave/study.h"
 
 namespace fs = std::filesystem;
 using wwtest::run_cli;
@@ -672,4 +675,29 @@ TEST_CASE("sweep --check validates the study and lists its cases without running
   r = wwtest::run_cli("sweep '" + study + "'", dir);
   CHECK(r.code == 2);
   CHECK(r.err.find("--output: error: --output: empty folder name") == 0);
+}
+
+TEST_CASE("sweep: the default case time limit follows the study's largest estimated case", "[sweep]") {
+  const std::string dir = wwtest::temp_dir("sweep-timeout-default");
+  const std::string scene = wwtest::scene_path("en50318_2002_250.toml");
+  auto study_with = [&](const std::string& set) {
+    const std::string path = dir + "/s.study.toml";
+    std::ofstream(path) << "scene = \"" << scene << "\"\nset = [" << set
+                        << "]\n[[vary]]\nkey = \"pantograph[0].static_force_N\"\nvalues = [100.0, 120.0]\n";
+    wirewave::Study st = wirewave::load_study(path);
+    wirewave::check_study(st);
+    return st;
+  };
+  // the shipped scene: a case of seconds, so the hour floor
+  const wirewave::Study quick = study_with("");
+  CHECK(quick.largest_case_cost_s > 0.1);
+  CHECK(quick.largest_case_cost_s < 60);
+  CHECK(wirewave::default_case_timeout_s(quick) == 3600.0);
+  // a 2 us step on fe: about 9 minutes estimated, so 20 times that
+  const wirewave::Study slow = study_with("\"run.time_step_s=2e-6\"");
+  const double estimate = wirewave::estimate_run_cost(
+      wirewave::load_scene(scene, {wirewave::parse_override("run.time_step_s=2e-6")})).cpu_s;
+  CHECK(slow.largest_case_cost_s == Approx(estimate));
+  CHECK(estimate > 300);
+  CHECK(wirewave::default_case_timeout_s(slow) == Approx(20 * estimate));
 }

@@ -293,7 +293,12 @@ void check_output_dir(const std::string& dir, const std::vector<std::string>& in
     if (!in.empty() && is_within(resolved(in), real))
       throw refused(option, shown(dir) + " holds " + shown(in) +
                                 ", an input of this run: wirewave never replaces its own inputs (give another folder)");
-  check_existing(target, option);
+  // under the parent's lock, so a concurrent writer's swap cannot fall between reading the
+  // manifest and listing the entries
+  if (fs::is_directory(target.parent_path(), ec)) {
+    FolderLock lock(target.parent_path());
+    check_existing(target, option);
+  }
   // the nearest existing folder on the way: a folder this user can write in
   fs::path up = target.parent_path();
   while (!up.empty() && up != up.root_path() && !fs::exists(fs::symlink_status(up, ec))) up = up.parent_path();

@@ -186,12 +186,11 @@ void check_existing(const fs::path& target, const std::string& option) {
 bool matches_manifest(const fs::path& dir) {
   std::map<std::string, Entry> wrote;
   if (!read_manifest(dir, wrote)) return false;
-  std::error_code ec;
   for (const auto& [path, e] : list_entries(dir)) {
     const auto w = wrote.find(path);
     if (w == wrote.end() || !(w->second == e)) return false;
   }
-  return !ec;
+  return true;
 }
 
 // the folders wirewave itself leaves inside a folder it fills (the temporary folder of a nested
@@ -259,7 +258,9 @@ void remove_stale(const fs::path& parent, const std::string& name) {
           fs::rename(de.path(), target, rm);
         else if (matches_manifest(de.path()))
           fs::remove_all(de.path(), rm);
-      } else {
+      } else if (fs::exists(de.path() / kIncompleteName, rm) || fs::exists(de.path() / kManifestName, rm)) {
+        // a temporary folder only while it carries wirewave's marker (being filled) or manifest
+        // (filled, not yet swapped in): a folder of the user's that happens to have this name stays
         fs::remove_all(de.path(), rm);
       }
     }

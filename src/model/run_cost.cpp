@@ -63,9 +63,9 @@ RunCost estimate_run_cost(const SceneDesc& s) {
   const double v = r.speed_m_s();
   c.steps = (r.end_m - r.start_m) / v / dt;
   const double record_every = std::max(1.0, std::floor(1.0e-3 / dt + 1e-9));
-  const double sample_s = dt * record_every;
+  c.sample_s = dt * record_every;
   c.samples = c.steps / record_every + 1;
-  c.window_samples = (s.analysis.window_end_m - s.analysis.window_start_m) / v / sample_s;
+  c.window_samples = (s.analysis.window_end_m - s.analysis.window_start_m) / v / c.sample_s;
 
   // unknowns: the wire mesh (4 per station, 6 with a stitch wire) or the modes of both strings
   const double line = s.catenary.line_length_m();
@@ -109,10 +109,8 @@ void check_run_cost(const SceneDesc& s, const RunBudget& budget, std::vector<Sce
   if (!(c.steps >= 2))
     problem(s.locations.count("run.end_m") ? "run.end_m" : key,
             "the run is " + count_text(c.steps) + " time step(s) long (at least 2: a longer run or a smaller step)");
-  const double dt = s.run.time_step_s > 0 ? s.run.time_step_s : default_step_s(s.run.model);
-  const double sample_s = dt * std::max(1.0, std::floor(1.0e-3 / dt + 1e-9));
   // the filter's edge: 3 fs / fc samples (metrics/filter.cpp), three periods of the cut-off
-  const double needed = std::ceil(3.0 / (sample_s * s.analysis.lowpass_hz));
+  const double needed = std::ceil(3.0 / (c.sample_s * s.analysis.lowpass_hz));
   if (!(c.window_samples >= needed))
     problem(s.locations.count("analysis.window_end_m") ? "analysis.window_end_m" : "analysis.window_start_m",
             "the evaluation window holds " + count_text(std::floor(c.window_samples)) + " samples, fewer than the " +

@@ -176,7 +176,13 @@ TEST_CASE("output folder: a folder that changes while a run computes is not repl
   CHECK(leftovers(p).empty());
   // the temporary folder of a process that died is cleaned by the next writer
   fs::create_directories(p + "/.out2.wirewave-tmp-999999999");
+  std::ofstream(p + "/.out2.wirewave-tmp-999999999/.wirewave-incomplete") << "a run that died";
+  // a folder of the user's with such a name but no wirewave marker is not touched
+  fs::create_directories(p + "/.out2.wirewave-tmp-999999998");
+  std::ofstream(p + "/.out2.wirewave-tmp-999999998/mine.txt") << "mine";
   wirewave::write_dir_atomically(p + "/out2", [](const std::string& tmp) { std::ofstream(tmp + "/a.txt") << "a"; });
+  CHECK(wwtest::read_file(p + "/.out2.wirewave-tmp-999999998/mine.txt") == "mine");
+  fs::remove_all(p + "/.out2.wirewave-tmp-999999998");
   CHECK(leftovers(p).empty());
   CHECK(wwtest::read_file(p + "/out2/a.txt") == "a");
 }

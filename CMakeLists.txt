@@ -68,10 +68,13 @@ add_library(wirewave_lib
   src/model/model.cpp
   src/model/run_cost.cpp
   src/model/wave.cpp
-  src/solve/integrator.cpp
+  src/model/integrator.cpp
+  src/model/stiffness_model.cpp
+  src/model/string_modal_model.cpp
+  src/model/fe_model.cpp
+  src/record/recording.cpp
+  src/solve/step.cpp
   src/solve/simulate.cpp
-  src/solve/fe_simulate.cpp
-  src/solve/string_modal_simulate.cpp
   src/metrics/filter.cpp
   src/metrics/metrics.cpp
   src/metrics/validation.cpp

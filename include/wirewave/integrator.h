@@ -22,6 +22,8 @@ struct ContactPoint {
   double compliance_m_N = 0.0;  ///< wire uplift per newton of contact force there [m/N]
   double penalty_N_m = 1e300;   ///< contact penalty spring, in series with the wire [N/m]
   double head_force_N = 0.0;    ///< external force on the head (aerodynamic) [N]
+  /// A caller's force on each mass (head first), or null for none [N] (State::external_force_N).
+  const std::vector<double>* mass_force_N = nullptr;
 
   /// Series stiffness of wire and contact spring: 1 / (e + 1/k_c) [N/m].
   double stiffness_N_m() const { return 1.0 / (compliance_m_N + 1.0 / penalty_N_m); }
@@ -61,7 +63,13 @@ class ChainIntegrator {
 
   IntegratorKind kind() const;
 
-  /// Newmark only: the chain's next state without contact force, and how the head answers a
+  /// Energy of a state: 1/2 v^T M v + 1/2 y^T K y - F0^T y (kinetic, strain, and the potential of
+  /// the static force) [J].
+  double energy_J(const ChainState& s) const;
+  /// Strain energy held at the static deflection under F0 alone, 1/2 F0^T K^-1 F0 [J].
+  double static_energy_J() const;
+
+  /// Newmark only (throws std::logic_error otherwise): the chain's next state without contact force, and how the head answers a
   /// contact force (the coupling seam for catenaries solved together with the pantographs).
   struct Prediction {
     std::vector<double> y_free;        ///< displacement at t_{k+1} with no contact force [m]
@@ -75,7 +83,7 @@ class ChainIntegrator {
   Prediction static_prediction(const ContactPoint& now) const;
   /// A state at rest in static equilibrium with a given contact force.
   ChainState at_rest(const Prediction& statics, double contact_force_N) const;
-  /// Newmark only: finish the step with the contact force found for t_{k+1}.
+  /// Newmark only (throws std::logic_error otherwise): finish the step with the contact force found for t_{k+1}.
   void commit(ChainState& s, const Prediction& p, double contact_force_N) const;
 
  private:

@@ -1,5 +1,6 @@
 #pragma once
-// Model: everything a run needs, built once from a SceneDesc and immutable afterwards.
+// Model: everything a run needs, built once from a SceneDesc by build_model() and constant
+// afterwards (it has no setters; copies share the factored parts). What changes lives in State.
 #include <memory>
 #include <vector>
 
@@ -12,31 +13,90 @@
 
 namespace wirewave {
 
-class FeCatenary;
-struct StringModal;
+class CatenaryModel;
 
-/// A built, checked run: pantograph matrices, static catenary, time stepping.
-struct Model {
-  SceneDesc scene;
-  std::vector<PantographModel> pantographs;
-  std::shared_ptr<const StaticCatenary> statics;  ///< factored once, shared by copies of the Model
-  std::shared_ptr<const FeCatenary> fe;           ///< the finite-element catenary (run.model = "fe")
-  std::shared_ptr<const StringModal> string;      ///< the paper's string model (run.model = "string_modal")
-  WaveFacts waves;
-  IntegratorKind integrator = IntegratorKind::CentralDifference;
-  double time_step_s = 0.0;          ///< integration step [s]
-  long steps = 0;                    ///< number of steps from start_m to end_m
-  int record_every = 1;              ///< steps between recorded samples (sample interval <= 1 ms)
-  double stability_limit_s = 0.0;    ///< central-difference limit 2/omega_max of the stiffest chain [s]
-  std::vector<int> window_supports;  ///< support stations inside the evaluation window
-  std::vector<std::string> warnings;  ///< what the user should know before trusting the run
+/// Facts of the line as the model built it, for outputs, drawings and reports.
+struct LineFacts {
+  /// Stations of the wire field and of the support indices below [m].
+  std::vector<double> station_x_m;
+  /// Static contact-wire height at each station from form-finding [m] (fe; empty otherwise).
+  std::vector<double> contact_height_m;
+  /// One dropper in line order.
+  struct Dropper {
+    int span = 0;                   ///< span index, 0-based
+    double position_m = 0.0;        ///< from the span's first support [m]
+    double length_m = 0.0;          ///< length in static equilibrium [m] (0 if not form-found)
+    double static_tension_N = 0.0;  ///< tension in static equilibrium [N]
+  };
+  /// Droppers whose forces the model computes (fe, string_modal); empty for stiffness.
+  std::vector<Dropper> droppers;
+  /// Dropper lengths come from form-finding (fe): droppers.csv is written.
+  bool form_found = false;
+};
+
+/// A built, checked run: pantograph matrices, the catenary model, time stepping.
+class Model {
+ public:
+  /// The scene it was built from.
+  const SceneDesc& scene() const { return scene_; }
+  /// Pantograph matrices, scene order.
+  const std::vector<PantographModel>& pantographs() const { return pantographs_; }
+  /// The chain integrator of pantograph i (null for a constant force).
+  const ChainIntegrator* chain(std::size_t i) const { return chains_[i].get(); }
+  /// The linear static catenary (elasticity, influence lines), shared by every model.
+  const StaticCatenary& statics() const { return *statics_; }
+  /// The catenary model that run.model names (src/model/catenary_model.h).
+  const CatenaryModel& catenary() const { return *catenary_; }
+  /// Wave facts of the contact wire (paper eq. (8)-(12)).
+  const WaveFacts& waves() const { return waves_; }
+  /// Facts of the line (stations, form-found heights, droppers).
+  const LineFacts& line() const { return line_; }
+  IntegratorKind integrator() const { return integrator_; }
+  /// Integration step [s].
+  double time_step_s() const { return time_step_s_; }
+  /// Number of steps from start_m to end_m.
+  long steps() const { return steps_; }
+  /// Steps between recorded samples (sample interval <= 1 ms).
+  int record_every() const { return record_every_; }
+  /// Central-difference limit 2/omega_max of the stiffest chain [s].
+  double stability_limit_s() const { return stability_limit_s_; }
+  /// Support stations inside the evaluation window.
+  const std::vector<int>& window_supports() const { return window_supports_; }
+  /// What the user should know before trusting the run.
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
   /// Sample interval of the recording [s].
-  double sample_interval_s() const { return time_step_s * record_every; }
+  double sample_interval_s() const { return time_step_s_ * record_every_; }
   /// Simulated duration [s].
-  double duration_s() const { return static_cast<double>(steps) * time_step_s; }
-  /// Number of unknowns: the static catenary's plus every pantograph's masses.
+  double duration_s() const { return static_cast<double>(steps_) * time_step_s_; }
+  /// Number of unknowns: the catenary model's plus every pantograph's masses.
   int dofs() const;
+  /// Position of pantograph i at step k: start - offset + (v dt) k [m] (never accumulated).
+  double position_at_step_m(std::size_t i, long k) const {
+    return scene_.run.start_m - pantographs_[i].offset_m + scene_.run.speed_m_s() * time_step_s_ * k;
+  }
+  /// Position of pantograph i at time t: start - offset + v t [m].
+  double position_at_time_m(std::size_t i, double t_s) const {
+    return scene_.run.start_m - pantographs_[i].offset_m + scene_.run.speed_m_s() * t_s;
+  }
+
+ private:
+  friend Model build_model(const SceneDesc& scene, const RunBudget& budget);
+  Model() = default;
+  SceneDesc scene_;
+  std::vector<PantographModel> pantographs_;
+  std::vector<std::shared_ptr<const ChainIntegrator>> chains_;
+  std::shared_ptr<const StaticCatenary> statics_;  // factored once, shared by copies of the Model
+  std::shared_ptr<const CatenaryModel> catenary_;
+  WaveFacts waves_;
+  LineFacts line_;
+  IntegratorKind integrator_ = IntegratorKind::CentralDifference;
+  double time_step_s_ = 0.0;
+  long steps_ = 0;
+  int record_every_ = 1;
+  double stability_limit_s_ = 0.0;
+  std::vector<int> window_supports_;
+  std::vector<std::string> warnings_;
 };
 
 /// Default time step of the stiffness model [s].

@@ -2,6 +2,9 @@
 // Recording: what a run produced, sampled at t_k = k * sample interval (never accumulated).
 #include <vector>
 
+#include "wirewave/model.h"
+#include "wirewave/state.h"
+
 namespace wirewave {
 
 /// Samples of one pantograph, one entry per recorded instant.
@@ -35,5 +38,39 @@ struct Recording {
   long steps = 0;                                     ///< integration steps taken
   double wall_time_s = 0.0;                           ///< time spent stepping [s]
 };
+
+/// Samples a run into a Recording: every record_every steps (t_k = k dt), and the wire field at
+/// each of the requested steps. Call record() at t_0 and after every step.
+class Recorder {
+ public:
+  /// `field_steps`: steps at which to keep the wire field (any order; duplicates and steps beyond
+  /// the run are ignored).
+  Recorder(const Model& model, std::vector<long> field_steps);
+  /// Take what is due at the state's step (a sample, a wire field, or nothing).
+  void record(const State& state);
+  /// The recording so far, with the run's least dropper force and step count taken from `state`.
+  Recording finish(const State& state);
+
+ private:
+  const Model& m_;
+  std::vector<long> field_steps_;
+  std::size_t next_field_ = 0;
+  Recording rec_;
+  std::vector<double> supports_;  // buffer
+};
+
+/// Leading-pantograph positions at which reports show the contact wire's shape: the evaluation
+/// window's start, thirds and end [m].
+std::vector<double> wire_shape_positions(const Model& model);
+
+/// The recorded wire snapshot at step k, or nullptr if the run did not keep one.
+const WireSnapshot* snapshot_at_step(const Model& model, const Recording& rec, long step);
+
+/// The recorded wire snapshots at these steps (those the run kept), in step order.
+std::vector<const WireSnapshot*> snapshots_at_steps(const Model& model, const Recording& rec,
+                                                    const std::vector<long>& steps);
+
+/// Steps at which the leading pantograph is nearest to each of `positions_m`.
+std::vector<long> steps_at_positions(const Model& model, const std::vector<double>& positions_m);
 
 }  // namespace wirewave

@@ -77,16 +77,19 @@ int bench_render(const BenchArgs& args) {
 int bench(const BenchArgs& args) {
   if (args.render) return bench_render(args);
   const SceneDesc scene = load(args);
-  std::vector<double> t_static, t_run;
+  std::vector<double> t_static, t_build, t_run;
   double rtf_best = 0;
-  Model m;
+  const Model m = build_model(scene);
   for (int r = 0; r < args.repeat; ++r) {
     // static stiffness: mesh, assembly, both sweeps (elasticity at every station)
     auto t0 = std::chrono::steady_clock::now();
     StaticCatenary st(scene);
     t_static.push_back(seconds_since(t0));
+    // the model: form-finding, factorisations, modes, the pantographs' integrators
+    t0 = std::chrono::steady_clock::now();
+    build_model(scene);
+    t_build.push_back(seconds_since(t0));
     // the whole dynamic run from the built model
-    m = build_model(scene);
     t0 = std::chrono::steady_clock::now();
     const Recording rec = simulate(m);
     const auto filtered = filtered_forces(m, rec);
@@ -95,14 +98,18 @@ int bench(const BenchArgs& args) {
   }
   std::sort(t_static.begin(), t_static.end());
   std::sort(t_run.begin(), t_run.end());
+  std::sort(t_build.begin(), t_build.end());
   const double med_static = t_static[t_static.size() / 2], med_run = t_run[t_run.size() / 2];
+  const double med_build = t_build[t_build.size() / 2];
   rtf_best = m.duration_s() / med_run;
   std::printf("scene                    %s\n", scene.name.c_str());
   std::printf("static stiffness         %zu stations, %d unknowns: median %.4f s (min %.4f, max %.4f) over %d runs\n",
-              m.statics->mesh().x_m.size(), m.statics->dofs(), med_static, t_static.front(), t_static.back(),
+              m.statics().mesh().x_m.size(), m.statics().dofs(), med_static, t_static.front(), t_static.back(),
               args.repeat);
+  std::printf("model build              median %.4f s (min %.4f, max %.4f)\n", med_build, t_build.front(),
+              t_build.back());
   std::printf("dynamic run (%s)  %.3f s simulated, %ld steps, dt %.1e s: median %.4f s, real-time factor %.0f\n",
-              scene.run.model.c_str(), m.duration_s(), m.steps, m.time_step_s, med_run, rtf_best);
+              scene.run.model.c_str(), m.duration_s(), m.steps(), m.time_step_s(), med_run, rtf_best);
   // the floor: touching each unknown once per step (one read-modify-write pass over a vector)
   const int n = m.dofs();
   std::vector<double> a(static_cast<std::size_t>(n), 1.0), b(static_cast<std::size_t>(n), 0.5);
@@ -113,7 +120,7 @@ int bench(const BenchArgs& args) {
     for (int i = 0; i < n; ++i) b[i] = c * b[i] + a[i] * 1e-12;
   }
   const double touch = seconds_since(t0) / passes;
-  const double per_step = med_run / static_cast<double>(m.steps);
+  const double per_step = med_run / static_cast<double>(m.steps());
   std::printf(
       "cost per step            %.2f us for %d unknowns: %.1f ns per unknown, %.0f x one pass over them (%.2f us)\n",
       1e6 * per_step, n, 1e9 * per_step / n, per_step / touch, 1e6 * touch);

@@ -14,8 +14,8 @@ int check(const SceneArgs& args) {
   const SceneDesc scene = load(args);
   const Model m = build_model(scene, budget_of(args));
   const RunCost cost = estimate_run_cost(scene);
-  const WaveFacts& w = m.waves;
-  const ElasticityStats e = elasticity_stats(*m.statics, scene.analysis.window_start_m, scene.analysis.window_end_m);
+  const WaveFacts& w = m.waves();
+  const ElasticityStats e = elasticity_stats(m.statics(), scene.analysis.window_start_m, scene.analysis.window_end_m);
   std::printf("scene            %s (%s)\n", scene.name.c_str(), scene.source_path.c_str());
   std::printf("catenary         %s, %d x %.2f m spans\n", scene.catenary.kind.c_str(), scene.catenary.span_count,
               scene.catenary.span_length_m);
@@ -33,8 +33,8 @@ int check(const SceneArgs& args) {
   if (scene.catenary.kind != "single_wire") {
     const double xm =
         0.5 * (scene.analysis.window_start_m + scene.analysis.window_end_m) + 0.25 * scene.catenary.span_length_m;
-    const double F = m.pantographs[0].static_force_N;
-    const double F_other = m.pantographs.size() > 1 ? m.pantographs[1].static_force_N : 0.0;
+    const double F = m.pantographs()[0].static_force_N;
+    const double F_other = m.pantographs().size() > 1 ? m.pantographs()[1].static_force_N : 0.0;
     const ReflectedWaves rw = reflected_waves(scene, xm, F, F_other);
     std::printf(
         "reflected waves  at x = %.1f m: c_q %.3f, c_h %.3f, F' = a F_other = %.1f N; eq. (8) F_rq %.1f N, "
@@ -43,21 +43,21 @@ int check(const SceneArgs& args) {
   }
   std::printf("elasticity       max %.3e m/N, min %.3e m/N, uniformity %.3f (window %.1f-%.1f m)\n", e.max_m_N,
               e.min_m_N, e.uniformity, scene.analysis.window_start_m, scene.analysis.window_end_m);
-  std::printf("model            %s, integrator %s\n", scene.run.model.c_str(), integrator_name(m.integrator).c_str());
-  std::printf("time step        %.3e s (central-difference limit %.3e s), %ld steps, %.3f s simulated\n", m.time_step_s,
-              m.stability_limit_s, m.steps, m.duration_s());
+  std::printf("model            %s, integrator %s\n", scene.run.model.c_str(), integrator_name(m.integrator()).c_str());
+  std::printf("time step        %.3e s (central-difference limit %.3e s), %ld steps, %.3f s simulated\n", m.time_step_s(),
+              m.stability_limit_s(), m.steps(), m.duration_s());
   std::printf("estimate         up to %s of computing, %s of memory, %s of output (budget %s, %s, %s%s)\n",
               cost_text(cost.cpu_s, false).c_str(), cost_text(cost.memory_bytes, true).c_str(),
               cost_text(cost.output_bytes, true).c_str(), cost_text(RunBudget{}.cpu_s, false).c_str(),
               cost_text(RunBudget{}.memory_bytes, true).c_str(), cost_text(RunBudget{}.output_bytes, true).c_str(),
               args.no_budget ? "; lifted by --no-budget" : "");
-  for (const auto& warning : m.warnings) std::printf("warning          %s\n", warning.c_str());
+  for (const auto& warning : m.warnings()) std::printf("warning          %s\n", warning.c_str());
   int chain_dofs = 0;
-  for (const auto& p : m.pantographs) chain_dofs += p.n_masses;
+  for (const auto& p : m.pantographs()) chain_dofs += p.n_masses;
   std::printf("unknowns         %d (%s %d, pantographs %d; static catenary %d on %zu stations)\n", m.dofs(),
               scene.run.model == "string_modal" ? "string modes" : "catenary", m.dofs() - chain_dofs, chain_dofs,
-              m.statics->dofs(), m.statics->mesh().x_m.size());
-  for (const auto& p : m.pantographs) {
+              m.statics().dofs(), m.statics().mesh().x_m.size());
+  for (const auto& p : m.pantographs()) {
     std::printf("pantograph       %s: %s, offset %.1f m, F0 %.1f N", p.name.c_str(),
                 p.constant_force ? "constant force" : "lumped", p.offset_m, p.static_force_N);
     if (!p.constant_force) {

@@ -121,20 +121,17 @@ int render(const RenderArgs& a) {
 
   // the run, keeping the wire field around every frame time, or a simulate --frames folder (made
   // from the scene as --set gives it: the options change only the drawing)
-  Model model;
-  Recording rec;
+  CompletedRun run = !a.from_dir.empty() ? reuse_run(a, a.from_dir)  // a.sets: the options are not in them
+                                          : CompletedRun{scene, build_model(scene, budget_of(a)), {}, {}};
+  const Model& model = run.model;
+  Recording& rec = run.rec;
+  check_budget(a, scene, model);
   if (!a.from_dir.empty()) {
-    CompletedRun run = reuse_run(a, a.from_dir);  // a.sets: the options are not in them
-    model = std::move(run.model);
-    rec = std::move(run.rec);
-    check_budget(a, scene, model);
     if (!has_frame_fields(model, rec, fps))
       throw scene_error({a.from_dir + "/frames.bin", 0, 0}, "--from",
                         "the folder keeps no wire field at " + std::to_string(static_cast<int>(fps)) +
                             " fps (simulate it with --frames and the same render.fps, or drop --from)");
   } else {
-    model = build_model(scene, budget_of(a));
-    check_budget(a, scene, model);
     tell_before_run(a, model);
     Progress bar(a.quiet, "simulate");
     rec = simulate(model, [&](double f) { bar(f); }, frame_field_steps(model, fps));

@@ -1,4 +1,5 @@
 // wirewave report [SCENE] [-o DIR]: run a scene and write its HTML report folder.
+#include <optional>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -29,13 +30,13 @@ std::vector<ComparedModel> compare_models(const ReportArgs& args, const Complete
     ComparedModel c;
     c.model = model;
     try {
-      CompletedRun fresh;
+      std::optional<CompletedRun> fresh;
       if (own.scene.run.model != model) {
         SceneArgs other = args;
         other.sets.push_back(std::string("run.model=\"") + model + "\"");
         fresh = run_scene(other, model);
       }
-      const CompletedRun& run = own.scene.run.model == model ? own : fresh;
+      const CompletedRun& run = fresh ? *fresh : own;
       c.rec.pantographs = run.rec.pantographs;
       c.rec.wall_time_s = run.rec.wall_time_s;
       c.filtered = run.filtered;

@@ -42,7 +42,7 @@ int simulate_cmd(const SimulateArgs& args) {
                 p.contact_loss_percent, 1000 * p.max_support_uplift_m);
   std::printf("wrote %s/{series.csv,metrics.json,elasticity.csv%s} (and supports.csv, wire_shapes.csv, run.toml%s "
               "for `--from`)\n",
-              args.out_dir.c_str(), m.fe ? ",droppers.csv" : "", args.frames ? ", frames.bin" : "");
+              args.out_dir.c_str(), m.line().form_found ? ",droppers.csv" : "", args.frames ? ", frames.bin" : "");
   return 0;
 }
 }  // namespace

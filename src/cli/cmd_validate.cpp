@@ -40,7 +40,7 @@ int validate(const ValidateArgs& args) {
     const auto checked = check_case(c, mt.pantographs.at(0));
     if (!args.quiet) {
       std::printf("%s (fe, element %.3g m, step %.3g s, %d unknowns, %.2f s wall, real-time factor %.1f)\n",
-                  scene.name.c_str(), scene.run.element_length_m, m.time_step_s, m.dofs(), rec.wall_time_s,
+                  scene.name.c_str(), scene.run.element_length_m, m.time_step_s(), m.dofs(), rec.wall_time_s,
                   m.duration_s() / rec.wall_time_s);
       std::printf("  %-28s %10s   %-16s %s\n", "statistic", "value", "range", "verdict");
     }

@@ -41,11 +41,11 @@ RunBudget budget_of(const SceneArgs& args) {
 
 void tell_before_run(const SceneArgs& args, const Model& m) {
   if (args.quiet) return;
-  for (const auto& w : m.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  const RunCost c = estimate_run_cost(m.scene);
+  for (const auto& w : m.warnings()) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  const RunCost c = estimate_run_cost(m.scene());
   if (c.cpu_s > 60)
     std::fprintf(stderr, "note: this run may take up to %s (estimate for a slow core; %ld steps x %.0f unknowns)\n",
-                 cost_text(c.cpu_s, false).c_str(), m.steps, c.unknowns);
+                 cost_text(c.cpu_s, false).c_str(), m.steps(), c.unknowns);
 }
 
 std::string scene_path_of(const SceneArgs& args) { return args.scene.empty() ? default_scene_path() : args.scene; }
@@ -57,8 +57,9 @@ SceneDesc load(const SceneArgs& args) {
 }
 
 CompletedRun run_scene(const SceneArgs& args, const std::string& label, bool frames) {
-  CompletedRun r{load(args), {}, {}, {}};
-  r.model = build_model(r.scene, budget_of(args));
+  SceneDesc scene = load(args);
+  Model model = build_model(scene, budget_of(args));
+  CompletedRun r{std::move(scene), std::move(model), {}, {}};
   tell_before_run(args, r.model);
   std::vector<long> steps = steps_at_positions(r.model, wire_shape_positions(r.model));
   if (frames) {
@@ -76,8 +77,9 @@ CompletedRun run_scene(const SceneArgs& args, const std::string& label, bool fra
 }
 
 CompletedRun reuse_run(const SceneArgs& args, const std::string& dir) {
-  CompletedRun r{load(args), {}, {}, {}};
-  r.model = build_model(r.scene, budget_of(args));
+  SceneDesc scene = load(args);
+  Model model = build_model(scene, budget_of(args));
+  CompletedRun r{std::move(scene), std::move(model), {}, {}};
   SimulationFiles files = read_simulation_files(dir, r.model);
   r.rec = std::move(files.rec);
   r.filtered = std::move(files.filtered);

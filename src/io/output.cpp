@@ -7,9 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "../model/fe_catenary.h"
 #include "wirewave/integrator.h"
-#include "wirewave/simulate.h"
+#include "wirewave/recording.h"
 #include "wirewave/version.h"
 
 namespace wirewave {
@@ -90,17 +89,17 @@ std::string series_csv(const Recording& rec, const std::vector<std::vector<doubl
 }
 
 std::string metrics_json(const Model& m, const Recording& rec, const Metrics& mt) {
-  const auto& w = m.waves;
+  const auto& w = m.waves();
   std::ostringstream o;
-  o << "{\n  \"schema_version\": 1,\n  \"scene\": " << json_string(m.scene.name) << ",\n";
-  o << "  \"run\": {\"model\": " << json_string(m.scene.run.model) << ", \"speed_kmh\": " << num(m.scene.run.speed_kmh)
+  o << "{\n  \"schema_version\": 1,\n  \"scene\": " << json_string(m.scene().name) << ",\n";
+  o << "  \"run\": {\"model\": " << json_string(m.scene().run.model) << ", \"speed_kmh\": " << num(m.scene().run.speed_kmh)
     << ", \"simulated_time_s\": " << num(m.duration_s()) << ", \"wall_time_s\": " << num(rec.wall_time_s)
     << ", \"steps\": " << rec.steps << ", \"dofs\": " << m.dofs()
-    << ",\n          \"integrator\": " << json_string(integrator_name(m.integrator))
-    << ", \"time_step_s\": " << num(m.time_step_s) << ", \"sample_interval_s\": " << num(m.sample_interval_s())
-    << ", \"window_start_m\": " << num(m.scene.analysis.window_start_m)
-    << ", \"window_end_m\": " << num(m.scene.analysis.window_end_m)
-    << ",\n          \"lowpass\": {\"cutoff_hz\": " << num(m.scene.analysis.lowpass_hz)
+    << ",\n          \"integrator\": " << json_string(integrator_name(m.integrator()))
+    << ", \"time_step_s\": " << num(m.time_step_s()) << ", \"sample_interval_s\": " << num(m.sample_interval_s())
+    << ", \"window_start_m\": " << num(m.scene().analysis.window_start_m)
+    << ", \"window_end_m\": " << num(m.scene().analysis.window_end_m)
+    << ",\n          \"lowpass\": {\"cutoff_hz\": " << num(m.scene().analysis.lowpass_hz)
     << ", \"filter\": \"Butterworth order 4, forward-backward (zero phase, -6 dB at cut-off)\"}},\n";
   o << "  \"catenary\": {\"wave_speed_m_s\": " << num(w.contact_wave_speed_m_s)
     << ", \"speed_ratio\": " << num(w.speed_ratio) << ", \"doppler_factor\": " << num(w.doppler_factor)
@@ -123,11 +122,11 @@ std::string metrics_json(const Model& m, const Recording& rec, const Metrics& mt
 
 std::string elasticity_csv(const Model& m) {
   std::string out = "position_m,elasticity_m_N\n";
-  const auto& x = m.statics->mesh().x_m;
-  const auto& e = m.statics->elasticity();
+  const auto& x = m.statics().mesh().x_m;
+  const auto& e = m.statics().elasticity();
   char buf[64];
   for (std::size_t i = 0; i < x.size(); ++i) {
-    if (x[i] < m.scene.analysis.window_start_m - 1e-9 || x[i] > m.scene.analysis.window_end_m + 1e-9) continue;
+    if (x[i] < m.scene().analysis.window_start_m - 1e-9 || x[i] > m.scene().analysis.window_end_m + 1e-9) continue;
     std::snprintf(buf, sizeof buf, "%.4f,%.6e\n", x[i], e[i]);
     out += buf;
   }
@@ -135,10 +134,10 @@ std::string elasticity_csv(const Model& m) {
 }
 
 std::string droppers_csv(const Model& m) {
-  if (!m.fe) return "";
+  if (!m.line().form_found) return "";
   std::string out = "span,position_m,length_m,static_tension_N\n";
   char buf[96];
-  for (const auto& d : m.fe->droppers()) {
+  for (const auto& d : m.line().droppers) {
     std::snprintf(buf, sizeof buf, "%d,%.4f,%.5f,%.3f\n", d.span, d.position_m, d.length_m, d.static_tension_N);
     out += buf;
   }
@@ -211,10 +210,10 @@ std::string frames_bin(const Recording& rec) {
 std::string run_toml(const Model& m, const Recording& rec) {
   std::ostringstream o;
   o << "# What made this folder; `wirewave report --from` and `render --from` read it back.\n[run]\nwirewave = "
-    << json_string(version()) << "\ncommit = " << json_string(git_commit()) << "\nmodel = " << json_string(m.scene.run.model)
+    << json_string(version()) << "\ncommit = " << json_string(git_commit()) << "\nmodel = " << json_string(m.scene().run.model)
     << "\nsteps = " << rec.steps << "\nwall_time_s = " << num(rec.wall_time_s)
     << "\nmin_dropper_force_N = " << num(rec.min_dropper_force_N) << "\n\n# every resolved scene value\n[scene]\n";
-  for (const auto& [key, value] : m.scene.value_text) o << json_string(key) << " = " << json_string(value) << "\n";
+  for (const auto& [key, value] : m.scene().value_text) o << json_string(key) << " = " << json_string(value) << "\n";
   return o.str();
 }
 
@@ -224,7 +223,7 @@ void write_simulation_files(const std::string& dir, const Model& m, const Record
   if (frames) write_text_file(dir + "/frames.bin", frames_bin(rec));
   write_text_file(dir + "/metrics.json", metrics_json(m, rec, mt));
   write_text_file(dir + "/elasticity.csv", elasticity_csv(m));
-  if (m.fe) write_text_file(dir + "/droppers.csv", droppers_csv(m));
+  if (m.line().form_found) write_text_file(dir + "/droppers.csv", droppers_csv(m));
   write_text_file(dir + "/supports.csv", supports_csv(rec));
   write_text_file(dir + "/wire_shapes.csv", wire_shapes_csv(m, rec));
   write_text_file(dir + "/run.toml", run_toml(m, rec));

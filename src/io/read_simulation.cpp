@@ -15,13 +15,11 @@
 #include <map>
 #include <sstream>
 
-#include "../model/fe_catenary.h"
-#include "../model/string_modal.h"
 #include "../scene/toml_file.h"
 #include "wirewave/error.h"
 #include "wirewave/output.h"
 #include "wirewave/render.h"
-#include "wirewave/simulate.h"
+#include "wirewave/recording.h"
 
 namespace wirewave {
 
@@ -157,7 +155,7 @@ void check_rows(const Table& t, std::size_t expected, const std::string& what) {
 std::vector<long> kept_steps(const Model& m, bool frames) {
   std::vector<long> steps = steps_at_positions(m, wire_shape_positions(m));
   if (frames) {
-    const auto more = frame_field_steps(m, m.scene.render.fps);
+    const auto more = frame_field_steps(m, m.scene().render.fps);
     steps.insert(steps.end(), more.begin(), more.end());
   }
   std::sort(steps.begin(), steps.end());
@@ -201,7 +199,7 @@ void read_frames(const std::string& path, const Model& m, const std::vector<doub
          "`wirewave simulate --frames` writes it)");
 
   // the counts the model implies, then the size they make
-  const std::size_t droppers = m.fe ? m.fe->droppers().size() : m.string ? m.string->droppers.size() : 0;
+  const std::size_t droppers = m.line().droppers.size();
   if (n != stations.size())
     fail(
         path, 1, 1, "header",
@@ -222,7 +220,7 @@ void read_frames(const std::string& path, const Model& m, const std::vector<doub
   const std::vector<long> steps = kept_steps(m, true);
   if (count != steps.size())
     fail(path, 1, 1, "header",
-         std::to_string(count) + " snapshots, the run at render.fps = " + std::to_string(m.scene.render.fps) +
+         std::to_string(count) + " snapshots, the run at render.fps = " + std::to_string(m.scene().render.fps) +
              " keeps " + std::to_string(steps.size()) + " (" + kRemakeFrames + ")");
 
   // the stations: the model's
@@ -251,7 +249,7 @@ void read_frames(const std::string& path, const Model& m, const std::vector<doub
   for (std::size_t j = 0; j < count; ++j) {
     WireSnapshot w;
     bin.read(reinterpret_cast<char*>(&w.time_s), sizeof w.time_s);
-    const double t = m.time_step_s * static_cast<double>(steps[j]);
+    const double t = m.time_step_s() * static_cast<double>(steps[j]);
     if (bin && !(std::abs(w.time_s - t) <= 1e-9))
       fail(path, 0, 0, "snapshot[" + std::to_string(j) + "]",
            "at t = " + fmt("%.9g", w.time_s) + " s, where the run keeps one at " + fmt("%.9g", t) +
@@ -275,7 +273,7 @@ void read_wire_shapes(const std::string& path, const Model& m, const std::vector
                              {false, false, false, true}, true);
   check_rows(t, expected, std::to_string(steps.size()) + " snapshots of " + std::to_string(n) + " stations");
   std::vector<double> times(expected);
-  for (std::size_t r = 0; r < expected; ++r) times[r] = m.time_step_s * static_cast<double>(steps[r / n]);
+  for (std::size_t r = 0; r < expected; ++r) times[r] = m.time_step_s() * static_cast<double>(steps[r / n]);
   check_times(t, times, 6, "the wire at the evaluation window's start, thirds and end");
   const auto &x = t.columns[1], &cw = t.columns[2], &mw = t.columns[3];
   const bool messenger = expected > 0 && std::isfinite(mw[0]);
@@ -310,7 +308,7 @@ SimulationFiles read_simulation_files(const std::string& dir, const Model& m) {
   std::vector<SceneProblem> mismatch;
   std::map<std::string, std::string> theirs;
   for (const auto& [key, value] : *made_from) theirs[std::string(key.str())] = value.value_or(std::string());
-  for (const auto& [key, value] : m.scene.value_text) {
+  for (const auto& [key, value] : m.scene().value_text) {
     const auto it = theirs.find(key);
     const int line = it == theirs.end() ? 0 : static_cast<int>((*made_from)[key].node()->source().begin.line);
     if (it == theirs.end())
@@ -322,7 +320,7 @@ SimulationFiles read_simulation_files(const std::string& dir, const Model& m) {
                               " (run `wirewave simulate` again, or drop --from)"});
   }
   for (const auto& [key, value] : theirs)
-    if (!m.scene.value_text.count(key))
+    if (!m.scene().value_text.count(key))
       mismatch.push_back({{run_path, 0, 0}, key, "set in the folder's scene but not in this one (drop --from)"});
   if (!mismatch.empty()) throw SceneError(mismatch);
 
@@ -330,9 +328,9 @@ SimulationFiles read_simulation_files(const std::string& dir, const Model& m) {
   Recording& rec = out.rec;
   const toml::node_view<toml::node> steps = run["run"]["steps"];
   rec.steps = steps.value_or(-1L);
-  if (rec.steps != m.steps)
+  if (rec.steps != m.steps())
     fail(run_path, steps ? static_cast<int>(steps.node()->source().begin.line) : 0, steps ? 1 : 0, "run.steps",
-         std::to_string(rec.steps) + ", the scene's run takes " + std::to_string(m.steps) + " steps (" + kRemake + ")");
+         std::to_string(rec.steps) + ", the scene's run takes " + std::to_string(m.steps()) + " steps (" + kRemake + ")");
   // the run facts shown in the report: finite numbers
   auto fact = [&](const char* key) {
     const toml::node_view<toml::node> v = run["run"][key];
@@ -346,15 +344,15 @@ SimulationFiles read_simulation_files(const std::string& dir, const Model& m) {
   rec.min_dropper_force_N = fact("min_dropper_force_N");
 
   // the samples the run records: t_k = k * interval, every record_every steps
-  const std::size_t samples = static_cast<std::size_t>(m.steps / m.record_every) + 1;
+  const std::size_t samples = static_cast<std::size_t>(m.steps() / m.record_every()) + 1;
   std::vector<double> times(samples);
   for (std::size_t k = 0; k < samples; ++k)
-    times[k] = m.time_step_s * static_cast<double>(static_cast<long>(k) * m.record_every);
+    times[k] = m.time_step_s() * static_cast<double>(static_cast<long>(k) * m.record_every());
   const std::string sampled = "one row per " + fmt("%.6g", m.sample_interval_s()) + " s from 0 to the run's end";
 
   // series.csv: time and each pantograph's trace
   std::vector<std::string> header{"time_s"};
-  for (std::size_t i = 0; i < m.pantographs.size(); ++i) {
+  for (std::size_t i = 0; i < m.pantographs().size(); ++i) {
     const std::string p = "p" + std::to_string(i) + "_";
     for (const char* c :
          {"position_m", "contact_force_N", "contact_force_filtered_N", "head_displacement_m", "wire_uplift_m"})
@@ -364,7 +362,7 @@ SimulationFiles read_simulation_files(const std::string& dir, const Model& m) {
   check_rows(series, samples, sampled);
   check_times(series, times, 6, sampled);
   rec.time_s = series.columns[0];
-  for (std::size_t i = 0; i < m.pantographs.size(); ++i) {
+  for (std::size_t i = 0; i < m.pantographs().size(); ++i) {
     const std::size_t c = 1 + 5 * i;
     PantographTrace tr;
     tr.position_m = series.columns[c];
@@ -376,9 +374,9 @@ SimulationFiles read_simulation_files(const std::string& dir, const Model& m) {
   }
 
   // supports.csv: one column per steady arm in the window, its position in the name
-  const std::vector<double>& stations = m.fe ? m.fe->mesh().x_m : m.statics->mesh().x_m;
+  const std::vector<double>& stations = m.line().station_x_m;
   header.assign(1, "time_s");
-  for (int s : m.window_supports) {
+  for (int s : m.window_supports()) {
     rec.support_x_m.push_back(stations[static_cast<std::size_t>(s)]);
     header.push_back("support_at_" + fmt("%.3f", rec.support_x_m.back()) + "_m_uplift_m");
   }

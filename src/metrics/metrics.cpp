@@ -26,7 +26,7 @@ ElasticityStats elasticity_stats(const StaticCatenary& st, double x0, double x1)
 std::vector<std::vector<double>> filtered_forces(const Model& m, const Recording& rec) {
   std::vector<std::vector<double>> out;
   for (const auto& p : rec.pantographs)
-    out.push_back(lowpass_zero_phase(p.contact_force_N, m.scene.analysis.lowpass_hz, 1.0 / m.sample_interval_s()));
+    out.push_back(lowpass_zero_phase(p.contact_force_N, m.scene().analysis.lowpass_hz, 1.0 / m.sample_interval_s()));
   return out;
 }
 
@@ -48,12 +48,12 @@ const std::vector<NamedStatistic>& pantograph_statistics() {
 
 Metrics compute_metrics(const Model& m, const Recording& rec, const std::vector<std::vector<double>>& filtered) {
   Metrics out;
-  const double x0 = m.scene.analysis.window_start_m, x1 = m.scene.analysis.window_end_m;
-  out.elasticity = elasticity_stats(*m.statics, x0, x1);
+  const double x0 = m.scene().analysis.window_start_m, x1 = m.scene().analysis.window_end_m;
+  out.elasticity = elasticity_stats(m.statics(), x0, x1);
   for (std::size_t i = 0; i < rec.pantographs.size(); ++i) {
     const auto& tr = rec.pantographs[i];
     PantographMetrics pm;
-    pm.name = m.pantographs[i].name;
+    pm.name = m.pantographs()[i].name;
     // samples while this pantograph is inside the window
     double sum = 0, sum2 = 0, loss = 0;
     pm.max_force_N = -1e300;

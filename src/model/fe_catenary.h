@@ -7,7 +7,7 @@
 
 #include <Eigen/Sparse>
 
-#include "../solve/block_tridiag.h"
+#include "../linalg/block_tridiag.h"
 #include "assembly.h"
 #include "wirewave/scene.h"
 

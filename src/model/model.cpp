@@ -4,18 +4,37 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "../scene/validate.h"
-#include "fe_catenary.h"
-#include "string_modal.h"
+#include "catenary_model.h"
 
 namespace wirewave {
 
 int Model::dofs() const {
-  int n = fe ? fe->dofs() : string ? string->contact.modes + string->messenger.modes : statics ? statics->dofs() : 0;
-  for (const auto& p : pantographs) n += p.n_masses;
+  int n = catenary_->dofs();
+  for (const auto& p : pantographs_) n += p.n_masses;
   return n;
 }
+
+// only models with Joint coupling predict and solve the contacts with the catenary
+void CatenaryModel::predict(const Model&, State&) const {
+  throw std::logic_error(std::string(name()) + ": predict() is for models that solve the contacts jointly");
+}
+void CatenaryModel::solve_contacts(const Model&, State&, const std::vector<HeadPrediction>&,
+                                   std::vector<double>&) const {
+  throw std::logic_error(std::string(name()) + ": solve_contacts() is for models that solve the contacts jointly");
+}
+
+namespace {
+// the model run.model names
+enum class ModelKind { Stiffness, StringModal, Fe };
+ModelKind model_kind(const SceneDesc& scene) {
+  if (scene.run.model == "fe") return ModelKind::Fe;
+  if (scene.run.model == "string_modal") return ModelKind::StringModal;
+  return ModelKind::Stiffness;
+}
+}  // namespace
 
 Model build_model(const SceneDesc& scene, const RunBudget& budget) {
   // what the run will cost, before any mesh, factorisation or mode is built
@@ -25,33 +44,46 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
     if (!cost.empty()) throw SceneError(cost);
   }
   Model m;
-  m.scene = scene;
-  for (const auto& p : scene.pantographs) m.pantographs.push_back(build_pantograph(p));
-  m.statics = std::make_shared<const StaticCatenary>(scene);
-  m.waves = wave_facts(scene);
-  const bool fe = scene.run.model == "fe";
-  const bool string = scene.run.model == "string_modal";
-  if (fe) m.fe = std::make_shared<const FeCatenary>(scene);
-  if (string) m.string = std::make_shared<const StringModal>(build_string_modal(scene));
-  m.integrator = !scene.run.integrator.empty() ? integrator_from_name(scene.run.integrator)
-                 : fe                          ? IntegratorKind::Newmark
-                                               : IntegratorKind::CentralDifference;
-  m.time_step_s = scene.run.time_step_s > 0 ? scene.run.time_step_s
-                  : fe                      ? kFeDefaultStep_s
-                  : string                  ? kStringDefaultStep_s
-                                            : kStiffnessDefaultStep_s;
+  m.scene_ = scene;
+  for (const auto& p : scene.pantographs) m.pantographs_.push_back(build_pantograph(p));
+  m.statics_ = std::make_shared<const StaticCatenary>(scene);
+  m.waves_ = wave_facts(scene);
+  const ModelKind kind = model_kind(scene);
+  const bool fe = kind == ModelKind::Fe, string = kind == ModelKind::StringModal;
+  m.integrator_ = !scene.run.integrator.empty() ? integrator_from_name(scene.run.integrator)
+                  : fe                          ? IntegratorKind::Newmark
+                                                : IntegratorKind::CentralDifference;
+  m.time_step_s_ = scene.run.time_step_s > 0 ? scene.run.time_step_s
+                   : fe                      ? kFeDefaultStep_s
+                   : string                  ? kStringDefaultStep_s
+                                             : kStiffnessDefaultStep_s;
+
+  // steady arms inside the evaluation window (for the support-uplift metric)
+  const auto& mesh = m.statics_->mesh();
+  for (std::size_t j = 1; j + 1 < mesh.support_station.size(); ++j) {
+    const double x = mesh.x_m[mesh.support_station[j]];
+    if (x >= scene.analysis.window_start_m - 1e-9 && x <= scene.analysis.window_end_m + 1e-9)
+      m.window_supports_.push_back(mesh.support_station[j]);
+  }
+  // the catenary model, and what it knows of the line
+  std::vector<double> window_x;
+  for (int st : m.window_supports_) window_x.push_back(mesh.x_m[static_cast<std::size_t>(st)]);
+  m.catenary_ = fe       ? make_fe_model(scene, m.time_step_s_, m.window_supports_)
+                : string ? make_string_modal_model(scene, m.statics_, m.time_step_s_, window_x)
+                         : make_stiffness_model(m.statics_, m.window_supports_);
+  m.catenary_->line_facts(m.line_);
 
   // stiffest head spring any pantograph can meet: the contact spring alone (e -> 0 at anchors)
-  m.stability_limit_s = 1e300;
-  for (const auto& p : m.pantographs)
+  m.stability_limit_s_ = 1e300;
+  for (const auto& p : m.pantographs_)
     if (!p.constant_force)
-      m.stability_limit_s = std::min(m.stability_limit_s, central_difference_limit_s(p, scene.contact_stiffness_N_m));
+      m.stability_limit_s_ = std::min(m.stability_limit_s_, central_difference_limit_s(p, scene.contact_stiffness_N_m));
   std::vector<SceneProblem> problems;
-  if (string && m.integrator != IntegratorKind::CentralDifference)
+  if (string && m.integrator_ != IntegratorKind::CentralDifference)
     problems.push_back(
         {location_of(scene, "run.integrator"), "run.integrator",
          "the string_modal model follows the paper: it runs with \"central_difference\" (eq. (13)) only"});
-  if (fe && m.integrator != IntegratorKind::Newmark)
+  if (fe && m.integrator_ != IntegratorKind::Newmark)
     problems.push_back({location_of(scene, "run.integrator"), "run.integrator",
                         "the fe model is implicit: it runs with \"newmark\" (average acceleration) only"});
   auto fmt = [](double x) {
@@ -60,22 +92,12 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
     o << x;
     return o.str();
   };
-  // the string's own limit: its highest mode, stiffened by a dropper or the contact spring
-  if (string) {
-    const auto& sm = *m.string;
-    double k_point = scene.contact_stiffness_N_m;
-    for (const auto& d : sm.droppers) k_point = std::max(k_point, d.stiffness_N_m);
-    for (const auto& sp : sm.messenger_supports) k_point = std::max(k_point, sp.stiffness_N_m);
-    const double w_top =
-        std::max(sm.contact.omega_rad_s.back(), sm.messenger.modes ? sm.messenger.omega_rad_s.back() : 0.0);
-    const double light = std::min(sm.contact.modal_mass_kg, sm.messenger.modes ? sm.messenger.modal_mass_kg : 1e300);
-    const double w_max = std::sqrt(w_top * w_top + k_point * sm.contact.modes / 2.0 / light);
-    m.stability_limit_s = std::min(m.stability_limit_s, 2.0 / w_max);
-  }
-  if (!fe && m.integrator == IntegratorKind::CentralDifference && m.time_step_s >= m.stability_limit_s)
+  // the model's own limit (the string's highest mode, stiffened by a dropper or the contact spring)
+  m.stability_limit_s_ = std::min(m.stability_limit_s_, m.catenary_->explicit_step_limit_s(scene.contact_stiffness_N_m));
+  if (!fe && m.integrator_ == IntegratorKind::CentralDifference && m.time_step_s_ >= m.stability_limit_s_)
     problems.push_back({location_of(scene, "run.time_step_s"), "run.time_step_s",
-                        fmt(m.time_step_s) + " s is not below the central-difference stability limit 2/omega_max = " +
-                            fmt(m.stability_limit_s) +
+                        fmt(m.time_step_s_) + " s is not below the central-difference stability limit 2/omega_max = " +
+                            fmt(m.stability_limit_s_) +
                             " s of the stiffest pantograph mode on the contact spring (use a smaller step, or "
                             "run.integrator = \"newmark\")"});
 
@@ -85,17 +107,17 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
     const auto& p = scene.pantographs[i];
     if (p.kind == "constant_force" || p.masses_kg.empty()) continue;
     const double period_s = 2 * M_PI * std::sqrt(p.masses_kg[0] / scene.contact_stiffness_N_m);
-    const double per_period = period_s / m.time_step_s;
+    const double per_period = period_s / m.time_step_s_;
     const std::string what = "the head of " + p.name + " (m1 = " + fmt(p.masses_kg[0]) + " kg) on the contact spring (" +
                              fmt(scene.contact_stiffness_N_m) + " N/m) has a period of " + fmt(period_s) + " s, " +
-                             fmt(per_period) + " time steps of " + fmt(m.time_step_s) + " s";
+                             fmt(per_period) + " time steps of " + fmt(m.time_step_s_) + " s";
     if (per_period < kMinStepsPerContactPeriod)
       problems.push_back({location_of(scene, "contact.stiffness_N_m"), "contact.stiffness_N_m",
                           what + ": at least " + fmt(kMinStepsPerContactPeriod) +
                               " are needed to follow the contact (a softer contact spring, or run.time_step_s <= " +
                               fmt(period_s / kMinStepsPerContactPeriod) + " s)"});
     else if (per_period < 2 * kMinStepsPerContactPeriod)
-      m.warnings.push_back("contact.stiffness_N_m: " + what + "; fewer than " +
+      m.warnings_.push_back("contact.stiffness_N_m: " + what + "; fewer than " +
                            fmt(2 * kMinStepsPerContactPeriod) +
                            " per period distort the contact force (run.time_step_s <= " +
                            fmt(period_s / (2 * kMinStepsPerContactPeriod)) + " s would not)");
@@ -103,8 +125,8 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
 
   // time stepping: positions are start + v t_k, t_k = k dt, never accumulated
   const double v = scene.run.speed_m_s();
-  m.steps = std::max(1L, std::lround((scene.run.end_m - scene.run.start_m) / v / m.time_step_s));
-  m.record_every = std::max(1, static_cast<int>(std::floor(1.0e-3 / m.time_step_s + 1e-9)));
+  m.steps_ = std::max(1L, std::lround((scene.run.end_m - scene.run.start_m) / v / m.time_step_s_));
+  m.record_every_ = std::max(1, static_cast<int>(std::floor(1.0e-3 / m.time_step_s_ + 1e-9)));
   const double nyquist = 0.5 / m.sample_interval_s();
   if (scene.analysis.lowpass_hz >= nyquist)
     problems.push_back({location_of(scene, "analysis.lowpass_hz"), "analysis.lowpass_hz",
@@ -112,13 +134,10 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
                             " Hz of the recorded series (< " + fmt(nyquist) + " Hz)"});
   if (!problems.empty()) throw SceneError(problems);
 
-  // steady arms inside the evaluation window (for the support-uplift metric)
-  const auto& mesh = m.statics->mesh();
-  for (std::size_t j = 1; j + 1 < mesh.support_station.size(); ++j) {
-    const double x = mesh.x_m[mesh.support_station[j]];
-    if (x >= scene.analysis.window_start_m - 1e-9 && x <= scene.analysis.window_end_m + 1e-9)
-      m.window_supports.push_back(mesh.support_station[j]);
-  }
+  // the pantographs' integrators, factored once
+  for (const auto& p : m.pantographs_)
+    m.chains_.push_back(p.constant_force ? nullptr
+                                         : std::make_shared<const ChainIntegrator>(m.integrator_, p, m.time_step_s_));
   return m;
 }
 

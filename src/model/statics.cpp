@@ -4,7 +4,7 @@
 // O(n) in the number of stations, exact for the discrete model, no iteration.
 #include "wirewave/statics.h"
 
-#include "../solve/block_tridiag.h"
+#include "../linalg/block_tridiag.h"
 #include "assembly.h"
 
 #include <Eigen/Dense>

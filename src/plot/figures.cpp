@@ -4,17 +4,17 @@
 #include <cstdio>
 
 #include "wirewave/plots.h"
-#include "wirewave/simulate.h"
+#include "wirewave/recording.h"
 #include "wirewave/validation.h"
 
 namespace wirewave {
 
 std::vector<NamedFigure> overlaid_force_figures(const Model& m, const std::vector<LabelledForces>& runs) {
   std::vector<NamedFigure> out;
-  const double w0 = m.scene.analysis.window_start_m, w1 = m.scene.analysis.window_end_m;
-  for (std::size_t i = 0; i < m.pantographs.size(); ++i) {
+  const double w0 = m.scene().analysis.window_start_m, w1 = m.scene().analysis.window_end_m;
+  for (std::size_t i = 0; i < m.pantographs().size(); ++i) {
     Figure f;
-    f.title = "Low-passed contact force of " + m.pantographs[i].name + ", every model";
+    f.title = "Low-passed contact force of " + m.pantographs()[i].name + ", every model";
     f.x.label = "pantograph position [m]";
     f.y_left.label = "contact force [N]";
     for (const auto& r : runs) {
@@ -37,11 +37,11 @@ std::vector<NamedFigure> overlaid_force_figures(const Model& m, const std::vecto
 std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
                                           const std::vector<std::vector<double>>& filtered, const Metrics& mt) {
   std::vector<NamedFigure> out;
-  const double w0 = m.scene.analysis.window_start_m, w1 = m.scene.analysis.window_end_m;
+  const double w0 = m.scene().analysis.window_start_m, w1 = m.scene().analysis.window_end_m;
   // the end spans run into the anchors, whose spikes would set the scale: lines of four spans
   // or more are drawn without them
-  const double L = m.scene.catenary.span_length_m, line = m.scene.catenary.line_length_m();
-  const bool crop = m.scene.catenary.span_count >= 4;
+  const double L = m.scene().catenary.span_length_m, line = m.scene().catenary.line_length_m();
+  const bool crop = m.scene().catenary.span_count >= 4;
   auto shown = [&](double x) { return !crop || (x >= L && x <= line - L); };
   auto cropped = [&](const std::vector<double>& pos, const std::vector<double>& val, Series& s) {
     for (std::size_t k = 0; k < pos.size(); ++k)
@@ -52,7 +52,7 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
   };
   for (std::size_t i = 0; i < rec.pantographs.size(); ++i) {
     const auto& tr = rec.pantographs[i];
-    const std::string who = m.pantographs[i].name;
+    const std::string who = m.pantographs()[i].name;
     // the paper's Fig. 3-4, 7-8: head displacement (left) and contact force (right) against position
     {
       Figure f;
@@ -93,7 +93,7 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
       Series raw, fil;
       raw.label = "raw";
       raw.color = 4;
-      fil.label = "low-passed " + std::to_string(static_cast<int>(m.scene.analysis.lowpass_hz)) + " Hz";
+      fil.label = "low-passed " + std::to_string(static_cast<int>(m.scene().analysis.lowpass_hz)) + " Hz";
       fil.color = 1;
       cropped(tr.position_m, tr.contact_force_N, raw);
       cropped(tr.position_m, filtered[i], fil);
@@ -112,7 +112,7 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
     const double mean = mt.pantographs[i].mean_force_N, sd = mt.pantographs[i].std_force_N;
     {
       Figure f;
-      f.title = "Contact force histogram of " + m.pantographs[i].name + " (Fm and Fm +/- 3 sd marked)";
+      f.title = "Contact force histogram of " + m.pantographs()[i].name + " (Fm and Fm +/- 3 sd marked)";
       f.x.label = "low-passed contact force [N]";
       f.y_left.label = "share of the window [%]";
       const auto [lo_it, hi_it] = std::minmax_element(f_win.begin(), f_win.end());
@@ -136,7 +136,7 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
     }
     {
       Figure f;
-      f.title = "Contact force spectrum of " + m.pantographs[i].name + " (span and dropper passing marked)";
+      f.title = "Contact force spectrum of " + m.pantographs()[i].name + " (span and dropper passing marked)";
       f.x.label = "frequency [Hz]";
       f.y_left.label = "amplitude [N]";
       const auto raw_win = [&] {
@@ -154,10 +154,10 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
         sp.y.push_back(amp[j]);
       }
       f.series = {sp};
-      const double v = m.scene.run.speed_m_s();
+      const double v = m.scene().run.speed_m_s();
       f.marks_x = {v / L};
       f.mark_labels = {"span passing"};
-      const auto& p = m.scene.catenary.droppers.positions_m;
+      const auto& p = m.scene().catenary.droppers.positions_m;
       if (p.size() > 1) {
         f.marks_x.push_back(v / ((p.back() - p.front()) / static_cast<double>(p.size() - 1)));
         f.mark_labels.push_back("dropper passing");
@@ -172,7 +172,7 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
     f.title = "Contact-wire shape along the line at " + std::to_string(shapes.size()) + " instants";
     f.x.label = "position along the line [m]";
     f.y_left.label = "contact-wire uplift [mm]";
-    const double lead0 = m.scene.run.start_m, v = m.scene.run.speed_m_s();
+    const double lead0 = m.scene().run.start_m, v = m.scene().run.speed_m_s();
     for (std::size_t j = 0; j < shapes.size(); ++j) {
       Series w;
       char label[96];
@@ -188,7 +188,7 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
     out.push_back({"wire_shapes", f, FigureGroup::Paper});
   }
   // engineering: the EN 50318 acceptance ranges, when the scene is a validation case
-  if (const auto vc = validation_case_of(m.scene); vc && !mt.pantographs.empty()) {
+  if (const auto vc = validation_case_of(m.scene()); vc && !mt.pantographs.empty()) {
     Figure f;
     f.title = "EN 50318:2002 acceptance ranges at " + std::to_string(static_cast<int>(vc->speed_kmh)) +
               " km/h (leading pantograph)";
@@ -220,11 +220,11 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
     f.y_left.label = "elasticity [mm/N]";
     Series e;
     e.label = "";
-    const auto& x = m.statics->mesh().x_m;
+    const auto& x = m.statics().mesh().x_m;
     for (std::size_t k = 0; k < x.size(); ++k)
       if (x[k] >= w0 && x[k] <= w1) {
         e.x.push_back(x[k]);
-        e.y.push_back(1000.0 * m.statics->elasticity()[k]);
+        e.y.push_back(1000.0 * m.statics().elasticity()[k]);
       }
     f.series = {e};
     out.push_back({"elasticity", f, FigureGroup::Catenary});

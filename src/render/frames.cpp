@@ -4,10 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "../model/fe_catenary.h"
-#include "../model/string_modal.h"
 #include "wirewave/render.h"
-#include "wirewave/simulate.h"
+#include "wirewave/recording.h"
 
 namespace wirewave {
 
@@ -35,9 +33,9 @@ long frame_count(const Model& m, double fps) { return static_cast<long>(std::flo
 namespace {
 // the step at or just before t, and the weight of the next one
 std::pair<long, double> step_of(const Model& m, double t) {
-  const double s = t / m.time_step_s;
+  const double s = t / m.time_step_s();
   long k = static_cast<long>(std::floor(s + 1e-9));
-  k = std::clamp(k, 0L, m.steps);
+  k = std::clamp(k, 0L, m.steps());
   const double a = std::clamp(s - static_cast<double>(k), 0.0, 1.0);
   return {k, a < 1e-9 ? 0.0 : a};
 }
@@ -65,7 +63,7 @@ std::vector<long> frame_field_steps(const Model& m, double fps) {
   for (long k = 0; k < n; ++k) {
     const auto [s, w] = step_of(m, static_cast<double>(k) / fps);
     steps.push_back(s);
-    if (w > 0 && s < m.steps) steps.push_back(s + 1);
+    if (w > 0 && s < m.steps()) steps.push_back(s + 1);
   }
   std::sort(steps.begin(), steps.end());
   steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
@@ -102,8 +100,8 @@ std::vector<FrameState> frame_states(const Model& m, const Recording& rec, doubl
     for (std::size_t i = 0; i < rec.pantographs.size(); ++i) {
       const auto& tr = rec.pantographs[i];
       PantographState p;
-      p.name = m.pantographs[i].name;
-      p.position_m = m.scene.run.start_m - m.pantographs[i].offset_m + m.scene.run.speed_m_s() * t;
+      p.name = m.pantographs()[i].name;
+      p.position_m = m.position_at_time_m(i, t);
       p.head_displacement_m = at_time(tr.head_displacement_m, m.sample_interval_s(), t);
       p.contact_force_N = at_time(tr.contact_force_N, m.sample_interval_s(), t);
       p.wire_uplift_m = at_time(tr.wire_uplift_m, m.sample_interval_s(), t);
@@ -115,15 +113,15 @@ std::vector<FrameState> frame_states(const Model& m, const Recording& rec, doubl
 }
 
 LineGeometry line_geometry(const Model& m, const std::vector<double>& stations) {
-  const CatenaryDesc& c = m.scene.catenary;
-  const Mesh& mesh = m.statics->mesh();
+  const CatenaryDesc& c = m.scene().catenary;
+  const Mesh& mesh = m.statics().mesh();
   if (mesh.x_m.size() != stations.size()) throw std::logic_error("the wire field is not on the static model's stations");
   LineGeometry g;
   g.x_m = stations;
   g.encumbrance_m = c.kind == "single_wire" ? 0.0 : c.encumbrance_m;
   g.span_m = c.span_length_m;
-  g.window_start_m = m.scene.analysis.window_start_m;
-  g.window_end_m = m.scene.analysis.window_end_m;
+  g.window_start_m = m.scene().analysis.window_start_m;
+  g.window_end_m = m.scene().analysis.window_end_m;
   for (int s : mesh.support_station) g.support_x_m.push_back(mesh.x_m[static_cast<std::size_t>(s)]);
   // the design profile: contact wire at its presag, messenger on a parabola carrying both
   // wires' weight (the catenary's classic sag w L^2 / 8 T), never closer than 0.2 m
@@ -140,8 +138,8 @@ LineGeometry line_geometry(const Model& m, const std::vector<double>& stations) 
     g.messenger_z_m.push_back(g.encumbrance_m - sag * bump(x));
     g.stitch_z_m.push_back(std::nan(""));
   }
-  if (m.fe && m.fe->contact_height_m().size() == stations.size()) {  // form-found heights
-    g.contact_z_m = m.fe->contact_height_m();
+  if (m.line().contact_height_m.size() == stations.size()) {  // form-found heights
+    g.contact_z_m = m.line().contact_height_m;
     for (std::size_t i = 0; i < stations.size(); ++i) g.messenger_z_m[i] = g.contact_z_m[i] + g.messenger_z_m[i];
   }
   // stitch wires: a chord between the messenger at their ends, hanging a little below it
@@ -161,8 +159,7 @@ LineGeometry line_geometry(const Model& m, const std::vector<double>& stations) 
     dr.station = mesh.dropper_station[d];
     dr.x_m = mesh.x_m[static_cast<std::size_t>(dr.station)];
     dr.on_stitch = mesh.dropper_on_stitch[d];
-    if (m.fe && d < m.fe->droppers().size()) dr.static_tension_N = m.fe->droppers()[d].static_tension_N;
-    if (m.string && d < m.string->droppers.size()) dr.static_tension_N = m.string->droppers[d].static_tension_N;
+    if (d < m.line().droppers.size()) dr.static_tension_N = m.line().droppers[d].static_tension_N;
     g.droppers.push_back(dr);
   }
   return g;

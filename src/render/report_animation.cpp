@@ -11,10 +11,10 @@
 namespace wirewave {
 
 ReportAnimation write_report_animation(const std::string& dir, const Model& m, const Recording& rec) {
-  const double fps = m.scene.render.fps;
+  const double fps = m.scene().render.fps;
   const auto frames = frame_states(m, rec, fps);
   const LineGeometry line = line_geometry(m, rec.field_x_m);
-  RenderOptions o = render_options(m.scene, View::Follow);
+  RenderOptions o = render_options(m.scene(), View::Follow);
   o.width_px -= o.width_px % 2;  // H.264 needs even sizes
   o.height_px -= o.height_px % 2;
 
@@ -50,7 +50,7 @@ ReportAnimation write_report_animation(const std::string& dir, const Model& m, c
     if (keys.size() == 1) keys.push_back({best, ""});  // no loss: said below, no frame
     for (double xs : line.support_x_m)
       if (xs > line.window_start_m && xs < line.window_end_m) {
-        const double t = (xs - m.scene.run.start_m) / m.scene.run.speed_m_s();
+        const double t = (xs - m.scene().run.start_m) / m.scene().run.speed_m_s();
         const auto k = static_cast<std::size_t>(std::clamp(std::lround(t * fps), 0L, static_cast<long>(frames.size()) - 1));
         std::snprintf(caption, sizeof caption, "%s passing the support at %.0f m, %.2f s",
                       frames[k].pantographs[0].name.c_str(), xs, frames[k].time_s);

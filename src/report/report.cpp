@@ -8,7 +8,6 @@
 #include <ctime>
 #include <sstream>
 
-#include "../model/fe_catenary.h"
 #include "../scene/spec.h"
 #include "wirewave/integrator.h"
 #include "wirewave/output.h"
@@ -46,7 +45,7 @@ std::string html_escape(const std::string& t) {
 
 std::vector<QualityCheck> quality_checks(const Model& m, const Metrics& mt) {
   std::vector<QualityCheck> out;
-  const double v = m.scene.run.speed_kmh;
+  const double v = m.scene().run.speed_kmh;
   for (const auto& p : mt.pantographs) {
     const double fm_max = 0.00097 * v * v + 70.0;
     out.push_back({p.name, "mean contact force Fm",
@@ -127,7 +126,7 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
   for (const auto& c : compared)
     if (c.error.empty()) runs.push_back({c.model, &c.rec, &c.filtered});
   const auto comparison = compared.empty() ? std::vector<NamedFigure>{} : overlaid_force_figures(m, runs);
-  const SceneDesc& s = m.scene;
+  const SceneDesc& s = m.scene();
   const auto checks = quality_checks(m, mt);
   bool all_pass = true;
   for (const auto& c : checks) all_pass = all_pass && c.pass;
@@ -209,7 +208,7 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
     o << "</section>\n";
   }
   // the catenary
-  const WaveFacts& w = m.waves;
+  const WaveFacts& w = m.waves();
   o << "<section id=\"catenary\"><h2>The catenary</h2><table>"
     << "<tr><th>contact-wire wave speed</th><td class=\"n\">" << num(w.contact_wave_speed_m_s) << " m/s</td></tr>"
     << "<tr><th>speed ratio v/c</th><td class=\"n\">" << num(w.speed_ratio, 3)
@@ -224,9 +223,9 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
     << "</td></tr></table>\n";
   for (const auto& f : figures)
     if (f.group == FigureGroup::Catenary) o << figure_html(f);
-  if (m.fe) {
+  if (m.line().form_found) {
     o << "<table><tr><th>span</th><th>position [m]</th><th>length [m]</th><th>static tension [N]</th></tr>\n";
-    for (const auto& d : m.fe->droppers())
+    for (const auto& d : m.line().droppers)
       if (d.span == s.catenary.span_count / 2)
         o << "<tr><td>" << d.span << "</td><td class=\"n\">" << num(d.position_m) << "</td><td class=\"n\">"
           << num(d.length_m, 4) << "</td><td class=\"n\">" << num(d.static_tension_N) << "</td></tr>\n";
@@ -257,9 +256,9 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
   std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
   o << "<section id=\"run\"><h2>Run facts</h2><table>"
     << "<tr><th>wirewave</th><td>" << version() << " (" << git_commit() << ")</td></tr>"
-    << "<tr><th>model, integrator</th><td>" << html_escape(s.run.model) << ", " << integrator_name(m.integrator)
+    << "<tr><th>model, integrator</th><td>" << html_escape(s.run.model) << ", " << integrator_name(m.integrator())
     << "</td></tr>"
-    << "<tr><th>time step, steps</th><td>" << num(m.time_step_s) << " s, " << rec.steps << "</td></tr>"
+    << "<tr><th>time step, steps</th><td>" << num(m.time_step_s()) << " s, " << rec.steps << "</td></tr>"
     << "<tr><th>unknowns</th><td>" << m.dofs() << "</td></tr>"
     << "<tr><th>simulated, wall time</th><td>" << num(m.duration_s()) << " s in " << num(rec.wall_time_s, 3)
     << " s (real-time factor " << num(m.duration_s() / std::max(rec.wall_time_s, 1e-9), 3) << ")</td></tr>"

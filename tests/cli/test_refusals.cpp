@@ -21,7 +21,7 @@ TEST_CASE("run cost: the estimate counts the steps and unknowns the model builds
     const wirewave::Model m = wirewave::build_model(scene);
     // steps: the same formula before rounding; unknowns: fe's mesh counted from the element
     // length (exact but for the stations droppers add), the string's modes exactly
-    CHECK(c.steps == Approx(static_cast<double>(m.steps)).epsilon(1e-6));
+    CHECK(c.steps == Approx(static_cast<double>(m.steps())).epsilon(1e-6));
     if (std::string(model) != "stiffness") CHECK(c.unknowns == Approx(m.dofs()).epsilon(0.05));
     CHECK(c.window_samples == Approx(120.0 / (250 / 3.6) / m.sample_interval_s()).epsilon(1e-6));
   }

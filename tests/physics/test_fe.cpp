@@ -6,7 +6,7 @@
 
 #include "../helpers.h"
 #include "model/fe_catenary.h"
-#include "solve/fe_stepper.h"
+#include "model/fe_stepper.h"
 #include "wirewave/metrics.h"
 #include "wirewave/simulate.h"
 
@@ -63,30 +63,33 @@ TEST_CASE("fe: an impulse on the contact wire travels at sqrt(T/m)") {
   const double dt = 2e-4;
   FeStepper<4> st(fe, dt, 0.0, 0.0);
   REQUIRE(st.ok());
+  State w;
+  st.rest(w);
+  std::vector<double>& u = w.wire;
   // a smooth bump at rest at x0 splits into two halves running at -c and +c
   const auto& x = fe.mesh().x_m;
   const double x0 = 60.0, width = 2.0;
   for (std::size_t i = 0; i < x.size(); ++i)
     if (fe.active(static_cast<int>(i), CW_W)) {
       const double g = std::exp(-std::pow((x[i] - x0) / width, 2));
-      st.u[4 * i + CW_W] = 0.01 * g;
-      st.u[4 * i + CW_T] = 0.01 * g * (-2 * (x[i] - x0) / (width * width));
+      u[4 * i + CW_W] = 0.01 * g;
+      u[4 * i + CW_T] = 0.01 * g * (-2 * (x[i] - x0) / (width * width));
     }
   // released at rest, no forces
-  std::vector<double> r(st.u.size()), un(st.u.size());
-  st.start({});
+  std::vector<double> r(u.size()), un(u.size()), scratch;
+  st.start(w, {});
   const double t_end = 0.8;  // the right half travels 97 m
   for (int k = 0; k < std::lround(t_end / dt); ++k) {
-    st.rhs(r);
+    st.rhs(w, r, scratch);
     un = r;
     st.effective().solve(un.data());
-    st.advance(un, r, {}, {});
+    st.advance(w, un, r, {}, {});
   }
   // peak of the right-moving half, refined by a parabola through the three highest stations
   std::size_t best = 0;
   for (std::size_t i = 0; i < x.size(); ++i)
-    if (x[i] > x0 + 20 && st.u[4 * i] > st.u[4 * best]) best = i;
-  const double ym = st.u[4 * (best - 1)], y0 = st.u[4 * best], yp = st.u[4 * (best + 1)];
+    if (x[i] > x0 + 20 && u[4 * i] > u[4 * best]) best = i;
+  const double ym = u[4 * (best - 1)], y0 = u[4 * best], yp = u[4 * (best + 1)];
   const double xpeak = x[best] + 0.25 * 0.5 * (ym - yp) / (ym - 2 * y0 + yp);
   const double measured = (xpeak - x0) / t_end;
   INFO("measured " << measured << " m/s, sqrt(T/m) " << c << " m/s");
@@ -101,24 +104,26 @@ TEST_CASE("fe: the undamped catenary conserves energy under average acceleration
   FeCatenary fe(s);
   FeStepper<4> st(fe, 1e-3, 0.0, 0.0);
   REQUIRE(st.ok());
+  State w;
+  st.rest(w);
   // released from the static deflection under 50 N at mid-span of the second span
-  std::vector<double> f(st.u.size(), 0.0), r(st.u.size()), un(st.u.size());
+  std::vector<double> f(w.wire.size(), 0.0), r(w.wire.size()), un(w.wire.size()), scratch;
   const auto sh = fe.contact_shape(90.0);
   f[4 * sh.element + CW_W] = 50.0 * sh.weight[0];
   f[4 * sh.element + CW_T] = 50.0 * sh.weight[1];
   f[4 * (sh.element + 1) + CW_W] = 50.0 * sh.weight[2];
   f[4 * (sh.element + 1) + CW_T] = 50.0 * sh.weight[3];
-  st.u = f;
-  st.statics().solve(st.u.data());
-  st.start({});  // released: the load is gone
-  const double e0 = st.energy();
+  w.wire = f;
+  st.statics().solve(w.wire.data());
+  st.start(w, {});  // released: the load is gone
+  const double e0 = st.energy(w);
   double drift = 0;
   for (int k = 0; k < 10000; ++k) {
-    st.rhs(r);
+    st.rhs(w, r, scratch);
     un = r;
     st.effective().solve(un.data());
-    st.advance(un, r, {}, {});
-    drift = std::max(drift, std::abs(st.energy() - e0));
+    st.advance(w, un, r, {}, {});
+    drift = std::max(drift, std::abs(st.energy(w) - e0));
   }
   INFO("initial energy " << e0 << " J, largest drift " << drift << " J");
   CHECK(e0 > 0.1);

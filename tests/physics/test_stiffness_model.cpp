@@ -6,6 +6,7 @@
 #include "../helpers.h"
 #include "wirewave/metrics.h"
 #include "wirewave/simulate.h"
+#include "wirewave/step.h"
 
 using namespace wirewave;
 
@@ -122,18 +123,33 @@ TEST_CASE("support uplift: a constant force passing a steady arm lifts it by F /
   CHECK(r.metrics.pantographs[0].max_support_uplift_m == Approx(F / (ks + 2 * T / L)).epsilon(0.002));
 }
 
-TEST_CASE("a run that diverges says so") {
-  const SceneDesc s = load_scene(wwtest::scene_path("en50318_2002_250.toml"),
-                                 {{"run.model", "\"stiffness\"", ""}, {"run.integrator", "\"newmark\"", ""}});
-  Model m = build_model(s);
-  // bypass the stability check on purpose: central difference far above its limit
-  m.integrator = IntegratorKind::CentralDifference;
-  m.time_step_s = 5 * m.stability_limit_s;
-  m.steps = 2000;
-  CHECK_THROWS_AS(simulate(m), RunError);
-  try {
-    simulate(m);
-  } catch (const RunError& e) {
-    CHECK(std::string(e.what()).find("diverged") != std::string::npos);
+TEST_CASE("a run that diverges says so: the energy bound, and a number that is not finite") {
+  for (const char* model : {"\"stiffness\"", "\"string_modal\"", "\"fe\""}) {
+    INFO(model);
+    const SceneDesc s = load_scene(wwtest::scene_path("en50318_2002_250.toml"), {{"run.model", model, ""}});
+    const Model m = build_model(s);
+    // a force on the head that doubles every step: the motion's energy passes the bound within
+    // the first energy check (128 steps), long before the run's end
+    State st = initial_state(m);
+    double f = 1.0;
+    try {
+      for (int k = 0; k < 1000; ++k) {
+        st.external_force_N = {{f}};
+        f *= 2.0;
+        step(m, st);
+      }
+      FAIL("no divergence reported");
+    } catch (const RunError& e) {
+      CHECK(std::string(e.what()).find("diverged") != std::string::npos);
+      CHECK(std::string(e.what()).find("energy") != std::string::npos);
+      CHECK(st.step < 200);
+    }
+    // a force that is not a number: caught at the step it enters
+    State nan_state = initial_state(m);
+    nan_state.external_force_N = {{std::nan("")}};
+    CHECK_THROWS_AS(step(m, nan_state), RunError);
+    CHECK(nan_state.step == 0);
+    // and a healthy run is below the bound all along
+    CHECK(std::abs(energy_J(m, initial_state(m))) < divergence_energy_J(m));
   }
 }

@@ -28,10 +28,10 @@ TEST_CASE("wire field: every model's snapshot agrees at the head with the record
                                     "\"\nspeed_kmh = 200.0\nstart_m = 90.0\nend_m = 270.0\nmodes = 600\n"),
         "field.toml", {});
     const Model m = build_model(s);
-    REQUIRE(m.record_every >= 1);
+    REQUIRE(m.record_every() >= 1);
     // steps that are also record steps, so the recorded uplift is at the same instant
     std::vector<long> steps;
-    for (long k = m.record_every * 200; k < m.steps; k += m.record_every * 300) steps.push_back(k);
+    for (long k = m.record_every() * 200; k < m.steps(); k += m.record_every() * 300) steps.push_back(k);
     const Recording rec = simulate(m, {}, steps);
     INFO(model);
     REQUIRE(rec.fields.size() == steps.size());
@@ -40,8 +40,8 @@ TEST_CASE("wire field: every model's snapshot agrees at the head with the record
     for (double u : rec.pantographs[0].wire_uplift_m) peak = std::max(peak, std::abs(u));
     REQUIRE(peak > 0.01);
     for (std::size_t j = 0; j < steps.size(); ++j) {
-      const std::size_t sample = static_cast<std::size_t>(steps[j] / m.record_every);
-      CHECK(rec.fields[j].time_s == Approx(m.time_step_s * steps[j]).epsilon(1e-12));
+      const std::size_t sample = static_cast<std::size_t>(steps[j] / m.record_every());
+      CHECK(rec.fields[j].time_s == Approx(m.time_step_s() * steps[j]).epsilon(1e-12));
       const double x = rec.pantographs[0].position_m[sample];
       const double at_head = interpolate_at(rec.field_x_m, rec.fields[j].contact_m, x);
       CHECK(std::abs(at_head - rec.pantographs[0].wire_uplift_m[sample]) < 0.03 * peak);
@@ -49,7 +49,7 @@ TEST_CASE("wire field: every model's snapshot agrees at the head with the record
       // moved yet,
       // except through the quasi-static line of the stiffness model, which reaches a span or so
       if (std::string(model) != "stiffness") {
-        const double front = rec.pantographs[0].position_m[0] + m.waves.contact_wave_speed_m_s * rec.fields[j].time_s + 60.0;
+        const double front = rec.pantographs[0].position_m[0] + m.waves().contact_wave_speed_m_s * rec.fields[j].time_s + 60.0;
         for (std::size_t st = 0; st < rec.field_x_m.size(); ++st)
           if (rec.field_x_m[st] > front && rec.field_x_m[st] < s.catenary.line_length_m())
             CHECK(std::abs(rec.fields[j].contact_m[st]) < 0.02 * peak);

@@ -24,7 +24,7 @@ struct Synthetic {
 };
 Synthetic synthetic(double head_x = 100.0) {
   Synthetic s{build_model(load_scene_text(wwtest::simple_scene(4, "[run]\nmodel = \"fe\"\n"), "synthetic.toml")), {}, {}};
-  const auto& x = s.model.statics->mesh().x_m;
+  const auto& x = s.model.statics().mesh().x_m;
   s.line = line_geometry(s.model, x);
   s.state.time_s = 1.25;
   for (double xi : x) {
@@ -80,10 +80,10 @@ TEST_CASE("render: frame times are k / fps exactly and the count follows from th
   for (std::size_t k = 0; k < frames.size(); ++k) CHECK(frames[k].time_s == static_cast<double>(k) / 30.0);
   // the head position follows x = start + v t at the frame time, not at a step
   CHECK(frames[101].pantographs[0].position_m ==
-        Approx(m.scene.run.start_m + m.scene.run.speed_m_s() * 101.0 / 30.0).margin(1e-9));
+        Approx(m.scene().run.start_m + m.scene().run.speed_m_s() * 101.0 / 30.0).margin(1e-9));
   // a frame between two steps: its field is the linear blend of the two kept snapshots, with the
   // weight of its time between theirs (1/30 s is not a multiple of the 0.2 ms step)
-  const double t = frames[7].time_s, s = t / m.time_step_s;
+  const double t = frames[7].time_s, s = t / m.time_step_s();
   const long k0 = static_cast<long>(std::floor(s));
   REQUIRE(s - static_cast<double>(k0) > 0.01);
   const WireSnapshot* a = snapshot_at_step(m, rec, k0);

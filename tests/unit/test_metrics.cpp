@@ -59,11 +59,11 @@ TEST_CASE("window statistics of a known force signal") {
 TEST_CASE("elasticity statistics: uniformity (e_max - e_min) / (e_max + e_min) over the window") {
   const SceneDesc s = load_scene(wwtest::scene_path("en50318_2002_250.toml"));
   const Model m = build_model(s);
-  const ElasticityStats e = elasticity_stats(*m.statics, 240.0, 360.0);
+  const ElasticityStats e = elasticity_stats(m.statics(), 240.0, 360.0);
   double lo = 1e300, hi = 0;
   for (double x = 240.0; x <= 360.0; x += 0.25) {
-    lo = std::min(lo, m.statics->elasticity_at(x));
-    hi = std::max(hi, m.statics->elasticity_at(x));
+    lo = std::min(lo, m.statics().elasticity_at(x));
+    hi = std::max(hi, m.statics().elasticity_at(x));
   }
   CHECK(e.max_m_N == Approx(hi).epsilon(1e-9));
   CHECK(e.min_m_N == Approx(lo).epsilon(1e-9));

@@ -97,10 +97,10 @@ bool near(double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(1.0, 
 TEST_CASE("every scene key, set to a distinctive value, reaches the model") {
   const SceneDesc scene = load_scene_text(kEveryKey, "every.toml");
   const Model m = build_model(scene);
-  const SceneDesc& s = m.scene;
+  const SceneDesc& s = m.scene();
   const auto& c = s.catenary;
-  const auto& p0 = m.pantographs.at(0);
-  const auto& mesh = m.statics->mesh();
+  const auto& p0 = m.pantographs().at(0);
+  const auto& mesh = m.statics().mesh();
   auto K = [&](int i, int j) { return p0.stiffness[static_cast<std::size_t>(i * 3 + j)]; };
   auto C = [&](int i, int j) { return p0.damping[static_cast<std::size_t>(i * 3 + j)]; };
   auto M = [&](int i) { return p0.mass[static_cast<std::size_t>(i * 3 + i)]; };
@@ -111,27 +111,27 @@ TEST_CASE("every scene key, set to a distinctive value, reaches the model") {
       {"schema_version", [&] { return s.schema_version == 1; }},
       {"name", [&] { return s.name == "every key"; }},
       {"description", [&] { return s.description == "distinct values"; }},
-      {"catenary.kind", [&] { return c.kind == "stitched" && m.waves.stitch_wave_speed_m_s > 0; }},
+      {"catenary.kind", [&] { return c.kind == "stitched" && m.waves().stitch_wave_speed_m_s > 0; }},
       {"catenary.span_count", [&] { return mesh.support_station.size() == 5; }},
       {"catenary.span_length_m", [&] { return near(mesh.x_m[mesh.support_station[1]], 52.0); }},
       {"catenary.encumbrance_m", [&] { return near(c.encumbrance_m, 1.45); }},
       {"catenary.presag_m", [&] { return near(c.presag_m, 0.031); }},
       {"catenary.contact_wire.tension_N",
-       [&] { return near(m.waves.contact_wave_speed_m_s, std::sqrt(21111.0 / 1.234)); }},
+       [&] { return near(m.waves().contact_wave_speed_m_s, std::sqrt(21111.0 / 1.234)); }},
       {"catenary.contact_wire.mass_per_length_kg_m",
-       [&] { return near(m.waves.contact_wave_speed_m_s, std::sqrt(21111.0 / 1.234)); }},
+       [&] { return near(m.waves().contact_wave_speed_m_s, std::sqrt(21111.0 / 1.234)); }},
       {"catenary.contact_wire.bending_stiffness_Nm2",
        [&] { return near(c.contact_wire.bending_stiffness_Nm2, 177.0); }},
       {"catenary.messenger_wire.tension_N",
-       [&] { return near(m.waves.messenger_wave_speed_m_s, std::sqrt(15555.0 / 1.066)); }},
+       [&] { return near(m.waves().messenger_wave_speed_m_s, std::sqrt(15555.0 / 1.066)); }},
       {"catenary.messenger_wire.mass_per_length_kg_m",
-       [&] { return near(m.waves.messenger_wave_speed_m_s, std::sqrt(15555.0 / 1.066)); }},
+       [&] { return near(m.waves().messenger_wave_speed_m_s, std::sqrt(15555.0 / 1.066)); }},
       {"catenary.messenger_wire.bending_stiffness_Nm2",
        [&] { return near(c.messenger_wire.bending_stiffness_Nm2, 122.0); }},
       {"catenary.stitch_wire.tension_N",
-       [&] { return near(m.waves.stitch_wave_speed_m_s, std::sqrt(3333.0 / 0.333)); }},
+       [&] { return near(m.waves().stitch_wave_speed_m_s, std::sqrt(3333.0 / 0.333)); }},
       {"catenary.stitch_wire.mass_per_length_kg_m",
-       [&] { return near(m.waves.stitch_wave_speed_m_s, std::sqrt(3333.0 / 0.333)); }},
+       [&] { return near(m.waves().stitch_wave_speed_m_s, std::sqrt(3333.0 / 0.333)); }},
       {"catenary.stitch_wire.bending_stiffness_Nm2", [&] { return near(c.stitch_wire.bending_stiffness_Nm2, 3.3); }},
       {"catenary.stitch_wire.length_m",
        [&] {  // 17 m: droppers at 4.4 and 47.6 hang from it (not in the first/last span), 12 and 40 do not
@@ -153,11 +153,11 @@ TEST_CASE("every scene key, set to a distinctive value, reaches the model") {
       {"catenary.droppers.clamp_width_m", [&] { return near(c.droppers.clamp_width_m, 0.07); }},
       {"pantograph[].head_width_m",
        [&] { return near(s.pantographs[0].head_width_m, 0.33) && near(s.pantographs[1].head_width_m, 0.44); }},
-      {"pantograph[].name", [&] { return p0.name == "front" && m.pantographs[1].name == "rear"; }},
-      {"pantograph[].kind", [&] { return !p0.constant_force && m.pantographs[1].constant_force; }},
-      {"pantograph[].offset_m", [&] { return near(m.pantographs[1].offset_m, 31.0); }},
+      {"pantograph[].name", [&] { return p0.name == "front" && m.pantographs()[1].name == "rear"; }},
+      {"pantograph[].kind", [&] { return !p0.constant_force && m.pantographs()[1].constant_force; }},
+      {"pantograph[].offset_m", [&] { return near(m.pantographs()[1].offset_m, 31.0); }},
       {"pantograph[].static_force_N",
-       [&] { return near(p0.static_force_N, 101.0) && near(m.pantographs[1].static_force_N, 88.0); }},
+       [&] { return near(p0.static_force_N, 101.0) && near(m.pantographs()[1].static_force_N, 88.0); }},
       {"pantograph[].masses_kg",
        [&] { return p0.n_masses == 3 && near(M(0), 7.7) && near(M(1), 8.8) && near(M(2), 9.9); }},
       {"pantograph[].stiffnesses_N_m",
@@ -168,13 +168,13 @@ TEST_CASE("every scene key, set to a distinctive value, reaches the model") {
       {"pantograph[].dampings_Ns_m",
        [&] { return near(C(0, 0), 1.1) && near(C(1, 1), 3.3) && near(C(2, 2), 5.5) && near(C(0, 1), -1.1); }},
       {"pantograph[].aero_force_N", [&] { return near(p0.aero_force_N(100.0), 0.5 + 0.6 + 7.0); }},
-      {"contact.stiffness_N_m", [&] { return near(m.stability_limit_s, central_difference_limit_s(p0, 61000.0)); }},
+      {"contact.stiffness_N_m", [&] { return near(m.stability_limit_s(), central_difference_limit_s(p0, 61000.0)); }},
       {"run.model", [&] { return s.run.model == "stiffness"; }},
-      {"run.integrator", [&] { return m.integrator == IntegratorKind::Newmark; }},
-      {"run.speed_kmh", [&] { return m.steps == std::lround((190.0 - 33.0) / (222.0 / 3.6) / 1.5e-4); }},
+      {"run.integrator", [&] { return m.integrator() == IntegratorKind::Newmark; }},
+      {"run.speed_kmh", [&] { return m.steps() == std::lround((190.0 - 33.0) / (222.0 / 3.6) / 1.5e-4); }},
       {"run.start_m", [&] { return near(s.run.start_m, 33.0); }},
-      {"run.end_m", [&] { return near(m.duration_s(), m.steps * 1.5e-4) && near(s.run.end_m, 190.0); }},
-      {"run.time_step_s", [&] { return near(m.time_step_s, 1.5e-4) && m.record_every == 6; }},
+      {"run.end_m", [&] { return near(m.duration_s(), m.steps() * 1.5e-4) && near(s.run.end_m, 190.0); }},
+      {"run.time_step_s", [&] { return near(m.time_step_s(), 1.5e-4) && m.record_every() == 6; }},
       {"run.element_length_m",
        [&] {
          double h = 0;
@@ -184,7 +184,7 @@ TEST_CASE("every scene key, set to a distinctive value, reaches the model") {
       {"run.modes", [&] { return s.run.modes == 77; }},
       {"analysis.window_start_m",
        [&] {  // supports at 52, 104, 156: only 104 lies in [60, 150]
-         return m.window_supports.size() == 1 && near(mesh.x_m[m.window_supports[0]], 104.0) &&
+         return m.window_supports().size() == 1 && near(mesh.x_m[m.window_supports()[0]], 104.0) &&
                 near(s.analysis.window_start_m, 60.0);
        }},
       {"analysis.window_end_m", [&] { return near(s.analysis.window_end_m, 150.0); }},

@@ -1,13 +1,15 @@
 #pragma once
 // Newmark average acceleration on the finite-element catenary alone: the effective stiffness
 // factored once; a step is one right-hand side, one solve (plus low-rank terms added by the
-// caller), one update. Shared by the fe time loop and the tests of its energy and wave speed.
+// caller), one update. Constant; the wire's values live in a State (wire, wire_rate,
+// wire_effective_load, wire_forces). Shared by the fe model and the tests of its energy and wave speed.
 #include <array>
 #include <utility>
 #include <vector>
 
-#include "../model/fe_catenary.h"
-#include "block_tridiag.h"
+#include "fe_catenary.h"
+#include "wirewave/state.h"
+#include "../linalg/block_tridiag.h"
 
 namespace wirewave {
 
@@ -19,25 +21,6 @@ BlockTridiag<B> reduce_blocks(const BlockTridiag<kLocalDofs>& A) {
   for (std::size_t i = 0; i < A.U.size(); ++i) out.U[i] = A.U[i].template topLeftCorner<B, B>();
   return out;
 }
-
-/// A sparse vector of up to four entries: a contact's shape functions, or a dropper's
-/// (upper - contact) difference.
-struct Sparse {
-  int n = 0;
-  std::array<int, 4> dof{};
-  std::array<double, 4> w{};
-  double dot(const std::vector<double>& u) const {
-    double s = 0;
-    for (int k = 0; k < n; ++k) s += w[k] * u[dof[k]];
-    return s;
-  }
-  void add_to(std::vector<double>& r, double amplitude) const {
-    for (int k = 0; k < n; ++k) r[dof[k]] += w[k] * amplitude;
-  }
-};
-
-/// Forces as (where, amplitude) pairs.
-using SparseForces = std::vector<std::pair<Sparse, double>>;
 
 /// Newmark average acceleration (the trapezoidal rule) on the catenary: unknown (station, local)
 /// is index station * B + local. The step needs one mass product and one solve: the stiffness
@@ -60,14 +43,17 @@ class FeStepper {
     pin(Kh_);
     pin(Ks_);
     ok_ = Kh_.factor() && Ks_.factor();
+    // the products' transposed blocks made now, so that the constant stepper is never written to
+    std::vector<double> x(static_cast<std::size_t>(n_), 0.0), y = x;
+    M_.multiply(x.data(), y.data());
+    K_.multiply(x.data(), y.data());
+    Kh_.multiply(x.data(), y.data());
     // r = f_k + f_{k+1} + M [(4/dt^2 + 2 alpha/dt) u + 4/dt v] + (2 beta/dt - 1) K u, with
     // K u = (K_hat u - cm M u) / ck: one mass product
     const double kk = (2 * beta / dt - 1) / ck;
     cu_ = cm - kk * cm;
     cv_ = 4 / dt;
     ckh_ = kk;
-    u.assign(static_cast<std::size_t>(n_), 0.0);
-    v = khu_ = w_ = u;
   }
 
   /// False if the effective or static stiffness is not positive definite.
@@ -78,37 +64,45 @@ class FeStepper {
   const Matrix& mass() const { return M_; }
   const Matrix& stiffness() const { return K_; }
 
-  /// Displacement from static equilibrium and velocity (n each) [m, m/s].
-  std::vector<double> u, v;
-
-  /// Start from u, v as set, with the forces acting now (K_hat u computed once).
-  void start(const SparseForces& forces_now) {
-    Kh_.multiply(u.data(), khu_.data());
-    forces_ = forces_now;
+  /// A state at rest at zero displacement (its wire fields sized).
+  void rest(State& s) const {
+    s.wire.assign(static_cast<std::size_t>(n_), 0.0);
+    s.wire_rate = s.wire_effective_load = s.wire;
+    s.wire_forces.clear();
   }
 
-  /// Right-hand side of the step without the forces at t_{k+1} (the caller adds those).
-  void rhs(std::vector<double>& r) {
-    for (int i = 0; i < n_; ++i) w_[i] = cu_ * u[i] + cv_ * v[i];
-    M_.multiply(w_.data(), r.data(), ckh_, khu_.data());
-    for (const auto& [c, a] : forces_) c.add_to(r, a);
+  /// Start from s.wire, s.wire_rate as set, with the forces acting now (K_hat u computed once).
+  void start(State& s, const SparseForces& forces_now) const {
+    s.wire_effective_load.assign(static_cast<std::size_t>(n_), 0.0);
+    Kh_.multiply(s.wire.data(), s.wire_effective_load.data());
+    s.wire_forces = forces_now;
+  }
+
+  /// Right-hand side of the step without the forces at t_{k+1} (the caller adds those); `w` is scratch.
+  void rhs(const State& s, std::vector<double>& r, std::vector<double>& w) const {
+    w.resize(static_cast<std::size_t>(n_));
+    for (int i = 0; i < n_; ++i) w[i] = cu_ * s.wire[i] + cv_ * s.wire_rate[i];
+    M_.multiply(w.data(), r.data(), ckh_, s.wire_effective_load.data());
+    for (const auto& [c, a] : s.wire_forces) c.add_to(r, a);
   }
 
   /// Accept u_{k+1}, solved from r (which holds the loads already added) plus the low-rank forces
   /// `solved` (contacts, slack droppers); `loads` and `solved` are the forces at t_{k+1}. u_new gets
   /// the old u; r is consumed.
-  void advance(std::vector<double>& u_new, std::vector<double>& r, const SparseForces& loads,
-               const SparseForces& solved) {
-    khu_.swap(r);  // r is rebuilt by the next rhs()
-    for (const auto& [c, a] : solved) c.add_to(khu_, a);
+  void advance(State& s, std::vector<double>& u_new, std::vector<double>& r, const SparseForces& loads,
+               const SparseForces& solved) const {
+    s.wire_effective_load.swap(r);  // r is rebuilt by the next rhs()
+    for (const auto& [c, a] : solved) c.add_to(s.wire_effective_load, a);
+    std::vector<double>&u = s.wire, &v = s.wire_rate;
     for (int i = 0; i < n_; ++i) v[i] = 2 / dt_ * (u_new[i] - u[i]) - v[i];
     u.swap(u_new);
-    forces_ = loads;
-    forces_.insert(forces_.end(), solved.begin(), solved.end());
+    s.wire_forces = loads;
+    s.wire_forces.insert(s.wire_forces.end(), solved.begin(), solved.end());
   }
 
   /// Kinetic plus strain energy, 1/2 v^T M v + 1/2 u^T K u [J].
-  double energy() {
+  double energy(const State& s) const {
+    const std::vector<double>&u = s.wire, &v = s.wire_rate;
     std::vector<double> mv(u.size()), ku(u.size());
     M_.multiply(v.data(), mv.data());
     K_.multiply(u.data(), ku.data());
@@ -123,8 +117,6 @@ class FeStepper {
   int n_;
   Matrix M_, K_, Kh_, Ks_;
   bool ok_ = false;
-  std::vector<double> khu_, w_;  // K_hat u_k; scratch
-  SparseForces forces_;          // the forces at t_k
 
   // absent or fixed unknowns: identity rows in the factored matrices, so they stay zero
   void pin(Matrix& A) {

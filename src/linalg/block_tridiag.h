@@ -49,21 +49,6 @@ class BlockTridiag {
     }
   }
 
-  /// y = A xa + C xc for two matrices of the same layout, in one pass.
-  static void multiply2(const BlockTridiag& A, const double* xa, const BlockTridiag& C, const double* xc, double* y) {
-    const int n = A.stations();
-    for (int i = 0; i < n; ++i) {
-      Vec s = A.D[i] * Eigen::Map<const Vec>(xa + B * i) + C.D[i] * Eigen::Map<const Vec>(xc + B * i);
-      if (i + 1 < n)
-        s.noalias() +=
-            A.U[i] * Eigen::Map<const Vec>(xa + B * (i + 1)) + C.U[i] * Eigen::Map<const Vec>(xc + B * (i + 1));
-      if (i > 0)
-        s.noalias() += A.U[i - 1].transpose() * Eigen::Map<const Vec>(xa + B * (i - 1)) +
-                       C.U[i - 1].transpose() * Eigen::Map<const Vec>(xc + B * (i - 1));
-      Eigen::Map<Vec>(y + B * i) = s;
-    }
-  }
-
   /// Block LDL^T: S_0 = D_0, S_i = D_i - U_{i-1}^T S_{i-1}^-1 U_{i-1}; false if not positive definite.
   bool factor() {
     const int n = stations();

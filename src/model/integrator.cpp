@@ -44,6 +44,8 @@ struct ChainIntegrator::Impl {
   Vec load(const ContactPoint& c) const {
     Vec f = F0;
     f(0) += c.head_force_N;
+    if (c.mass_force_N)
+      for (int i = 0; i < n && i < static_cast<int>(c.mass_force_N->size()); ++i) f(i) += (*c.mass_force_N)[i];
     return f;
   }
 };
@@ -133,6 +135,7 @@ void ChainIntegrator::step(ChainState& s, const ContactPoint& now, const Contact
 
 ChainIntegrator::Prediction ChainIntegrator::predict(const ChainState& s, const ContactPoint& next) const {
   const Impl& m = *impl_;
+  if (m.kind != IntegratorKind::Newmark) throw std::logic_error("ChainIntegrator::predict is Newmark only");
   const double dt = m.dt;
   const Vec y = to_vec(s.y), v = to_vec(s.v), a = to_vec(s.a);
   // (K + 4M/dt^2 + 2C/dt) y_{k+1} = F_{k+1} + M (4/dt^2 y + 4/dt v + a) + C (2/dt y + v)
@@ -164,6 +167,7 @@ ChainState ChainIntegrator::at_rest(const Prediction& statics, double contact_fo
 
 void ChainIntegrator::commit(ChainState& s, const Prediction& p, double contact_force_N) const {
   const Impl& m = *impl_;
+  if (m.kind != IntegratorKind::Newmark) throw std::logic_error("ChainIntegrator::commit is Newmark only");
   const double dt = m.dt;
   const Vec y = to_vec(s.y), v = to_vec(s.v), a = to_vec(s.a);
   const Vec yn = to_vec(p.y_free) - to_vec(p.y_per_newton) * contact_force_N;
@@ -174,6 +178,17 @@ void ChainIntegrator::commit(ChainState& s, const Prediction& p, double contact_
   s.v = to_std(vn);
   s.a = to_std(an);
   s.contact_force_N = contact_force_N;
+}
+
+double ChainIntegrator::energy_J(const ChainState& s) const {
+  const Impl& m = *impl_;
+  const Vec y = to_vec(s.y), v = to_vec(s.v);
+  return 0.5 * v.dot(m.M * v) + 0.5 * y.dot(m.K * y) - m.F0.dot(y);
+}
+
+double ChainIntegrator::static_energy_J() const {
+  const Impl& m = *impl_;
+  return 0.5 * m.F0.dot(m.K_inv * m.F0);
 }
 
 double central_difference_limit_s(const PantographModel& p, double k_head_N_m) {

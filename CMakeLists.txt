@@ -57,6 +57,7 @@ add_library(wirewave_lib
   ${CMAKE_BINARY_DIR}/generated/version.cpp
   src/scene/spec.cpp
   src/scene/parse.cpp
+  src/scene/finish.cpp
   src/scene/validate.cpp
   src/scene/reference_doc.cpp
   src/model/pantograph.cpp
@@ -138,6 +139,8 @@ add_executable(wirewave_tests
   tests/physics/test_fe.cpp
   tests/physics/test_string_modal.cpp
   tests/physics/test_wire_field.cpp
+  tests/physics/test_step.cpp
+  tests/unit/test_finish_scene.cpp
   tests/cli/test_cli.cpp
   tests/cli/test_browser.cpp
   tests/cli/test_sweep.cpp

@@ -30,7 +30,7 @@ struct DropperDesc {
 struct SupportDesc {
   double steady_arm_mass_kg = 0.0;               ///< [kg]
   double steady_arm_stiffness_N_m = 0.0;         ///< vertical spring on the contact wire [N/m]
-  double messenger_support_stiffness_N_m = 0.0;  ///< vertical spring on the messenger [N/m]
+  double messenger_support_stiffness_N_m = 5.0e5;  ///< vertical spring on the messenger [N/m]
 };
 
 /// The overhead line.
@@ -62,7 +62,7 @@ struct PantographDesc {
   std::vector<double> masses_kg;        ///< m1 = head first
   std::vector<double> stiffnesses_N_m;  ///< k_i joins mass i to i+1; the last joins the roof
   std::vector<double> dampings_Ns_m;    ///< c_i, same layout as k_i
-  std::vector<double> aero_force_N;     ///< c0 + c1 v + c2 v^2 (v in km/h) on the head [N]
+  std::vector<double> aero_force_N{0.0, 0.0, 0.0};  ///< c0 + c1 v + c2 v^2 (v in km/h) on the head [N]
 };
 
 /// How to run.
@@ -118,6 +118,9 @@ struct SceneDesc {
   std::vector<std::string> defaulted_keys;
   /// Every key's value as TOML text, as read or defaulted (for reports), dotted key -> text.
   std::map<std::string, std::string> value_text;
+  /// Set by the loader (load_scene, finish_scene): a fingerprint of every key's value, so that
+  /// build_model() can tell a validated scene from one built or changed in code (0: never validated).
+  unsigned long long validated_fingerprint = 0;
 };
 
 /// A command-line override "KEY=VALUE" (VALUE in TOML syntax).
@@ -136,6 +139,22 @@ SceneDesc load_scene(const std::string& path, const std::vector<Override>& overr
 /// The same from TOML text (path is used for messages only).
 SceneDesc load_scene_text(const std::string& text, const std::string& path,
                           const std::vector<Override>& overrides = {});
+
+/// Validate and complete a scene built in code exactly as the loader does a file: it is written
+/// as TOML (a key at its default left out; a derived key -- name, run.start_m, run.end_m, the
+/// window, pantograph names -- left out while it holds SceneDesc's initial value) and loaded, so
+/// the checks, messages (located at `origin`:LINE of that text) and defaults are the file's.
+/// Throws SceneError. build_model() takes only a scene that came from here or from load_scene.
+SceneDesc finish_scene(const SceneDesc& scene, const std::string& origin = "(scene built in code)");
+
+/// The scene as the TOML text finish_scene loads (keys at their default left out).
+std::string scene_text(const SceneDesc& scene);
+
+/// True if the scene came from the loader and no key's value changed since.
+bool is_finished(const SceneDesc& scene);
+
+/// The loader's stamp (internal: load_scene and finish_scene call it).
+void stamp_finished(SceneDesc& scene);
 
 /// Markdown reference of every scene key, generated from the spec table.
 std::string scene_reference_markdown();

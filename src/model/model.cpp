@@ -37,6 +37,11 @@ ModelKind model_kind(const SceneDesc& scene) {
 }  // namespace
 
 Model build_model(const SceneDesc& scene, const RunBudget& budget) {
+  // one validated path: a scene from the loader, unchanged since
+  if (!is_finished(scene))
+    throw std::invalid_argument(
+        "build_model: the scene has not been validated, or was changed after it was (pass it through "
+        "finish_scene(), or load it with load_scene())");
   // what the run will cost, before any mesh, factorisation or mode is built
   {
     std::vector<SceneProblem> cost;

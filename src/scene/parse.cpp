@@ -838,6 +838,7 @@ SceneDesc Loader::run(const std::string& text, const std::vector<Override>& over
       desc_.value_text["pantograph[" + std::to_string(i) + "].name"] = "\"" + desc_.pantographs[i].name + "\"";
   }
   if (!problems_.empty()) fail();
+  stamp_finished(desc_);
   return desc_;
 }
 

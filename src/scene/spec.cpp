@@ -28,14 +28,21 @@ Value arr(std::vector<double> a) {
 }
 
 using Setter = std::function<void(SceneDesc&, int, const Value&)>;
+using Getter = std::function<Value(const SceneDesc&, int)>;
+// where a key's value lives: stored by the loader, read back by finish_scene and the tests
+struct Access {
+  Setter set;
+  Getter get;
+};
 
-KeySpec make(std::string key, ValueType type, std::string unit, std::string doc, Setter set) {
+KeySpec make(std::string key, ValueType type, std::string unit, std::string doc, Access access) {
   KeySpec k;
   k.key = std::move(key);
   k.type = type;
   k.unit = std::move(unit);
   k.doc = std::move(doc);
-  k.set = std::move(set);
+  k.set = std::move(access.set);
+  k.get = std::move(access.get);
   return k;
 }
 
@@ -93,22 +100,27 @@ struct Key {
   operator KeySpec() const { return k; }
 };
 
-// setters for the common field kinds
+// access to the common field kinds, from a field reference `field(scene, index)` (read through a
+// const_cast: the getter only reads)
 template <typename F>
-Setter set_double(F field) {
-  return [field](SceneDesc& s, int i, const Value& v) { field(s, i) = v.number; };
+Access set_double(F field) {
+  return {[field](SceneDesc& s, int i, const Value& v) { field(s, i) = v.number; },
+          [field](const SceneDesc& s, int i) { return num(field(const_cast<SceneDesc&>(s), i)); }};
 }
 template <typename F>
-Setter set_int(F field) {
-  return [field](SceneDesc& s, int i, const Value& v) { field(s, i) = static_cast<int>(v.number); };
+Access set_int(F field) {
+  return {[field](SceneDesc& s, int i, const Value& v) { field(s, i) = static_cast<int>(v.number); },
+          [field](const SceneDesc& s, int i) { return num(field(const_cast<SceneDesc&>(s), i)); }};
 }
 template <typename F>
-Setter set_text(F field) {
-  return [field](SceneDesc& s, int i, const Value& v) { field(s, i) = v.text; };
+Access set_text(F field) {
+  return {[field](SceneDesc& s, int i, const Value& v) { field(s, i) = v.text; },
+          [field](const SceneDesc& s, int i) { return str(field(const_cast<SceneDesc&>(s), i)); }};
 }
 template <typename F>
-Setter set_array(F field) {
-  return [field](SceneDesc& s, int i, const Value& v) { field(s, i) = v.array; };
+Access set_array(F field) {
+  return {[field](SceneDesc& s, int i, const Value& v) { field(s, i) = v.array; },
+          [field](const SceneDesc& s, int i) { return arr(field(const_cast<SceneDesc&>(s), i)); }};
 }
 
 #define FIELD(expr)                   \
@@ -186,21 +198,21 @@ std::vector<KeySpec> build_table() {
     {
       auto k =
           make(std::string(w.table) + ".tension_N", T::Float, "N", std::string("Axial tension of the ") + w.what + ".",
-               [get](SceneDesc& s, int, const Value& v) { get(s).tension_N = v.number; });
+               set_double([get](SceneDesc& s, int) -> double& { return get(s).tension_N; }));
       range(k, 0.0, 1e6, true);
       t.push_back(gated(k, true));
     }
     {
       auto k = make(std::string(w.table) + ".mass_per_length_kg_m", T::Float, "kg/m",
                     std::string("Mass per length of the ") + w.what + ".",
-                    [get](SceneDesc& s, int, const Value& v) { get(s).mass_per_length_kg_m = v.number; });
+                    set_double([get](SceneDesc& s, int) -> double& { return get(s).mass_per_length_kg_m; }));
       range(k, 0.0, 100.0, true);
       t.push_back(gated(k, true));
     }
     {
       auto k = make(std::string(w.table) + ".bending_stiffness_Nm2", T::Float, "N m^2",
                     std::string("Bending stiffness EI of the ") + w.what + ".",
-                    [get](SceneDesc& s, int, const Value& v) { get(s).bending_stiffness_Nm2 = v.number; });
+                    set_double([get](SceneDesc& s, int) -> double& { return get(s).bending_stiffness_Nm2; }));
       range(k, 0.0, 1e5);
       k.default_value = num(0.0);
       t.push_back(gated(k, false));
@@ -209,7 +221,7 @@ std::vector<KeySpec> build_table() {
       auto k = make("catenary.stitch_wire.length_m", T::Float, "m",
                     "Stitch-wire length, centred on each interior support; droppers within "
                     "length/2 of the support hang from it.",
-                    [get](SceneDesc& s, int, const Value& v) { get(s).length_m = v.number; });
+                    set_double([get](SceneDesc& s, int) -> double& { return get(s).length_m; }));
       range(k, 0.0, 200.0, true);
       t.push_back(gated(k, true));
     }
@@ -287,52 +299,52 @@ std::vector<KeySpec> build_table() {
   auto pan = [](SceneDesc& s, int i) -> PantographDesc& { return s.pantographs.at(static_cast<std::size_t>(i)); };
   const std::vector<std::string> lumped = {"lumped"};
   t.push_back(Key(make("pantograph[].name", T::String, "", "Pantograph name.",
-                       [pan](SceneDesc& s, int i, const Value& v) { pan(s, i).name = v.text; }))
+                       set_text([pan](SceneDesc& s, int i) -> std::string& { return pan(s, i).name; })))
                   .max_bytes(kMaxNameBytes)
                   .note("\"leading\" for the first, \"p<i>\" for the others"));
   t.push_back(
       Key(make("pantograph[].kind", T::String, "", "Lumped-mass chain, or a constant force (the paper's section 2.2).",
-               [pan](SceneDesc& s, int i, const Value& v) { pan(s, i).kind = v.text; }))
+               set_text([pan](SceneDesc& s, int i) -> std::string& { return pan(s, i).kind; })))
           .choose({"lumped", "constant_force"})
           .def(str("lumped")));
   t.push_back(
       Key(make("pantograph[].offset_m", T::Float, "m", "Distance behind the leading pantograph (0 for the first).",
-               [pan](SceneDesc& s, int i, const Value& v) { pan(s, i).offset_m = v.number; }))
+               set_double([pan](SceneDesc& s, int i) -> double& { return pan(s, i).offset_m; })))
           .range(0.0, 1e5)
           .def(num(0.0)));
   t.push_back(Key(make("pantograph[].static_force_N", T::Float, "N",
                        "Static lifting force F0 on the lowest mass (constant_force: the force itself).",
-                       [pan](SceneDesc& s, int i, const Value& v) { pan(s, i).static_force_N = v.number; }))
+                       set_double([pan](SceneDesc& s, int i) -> double& { return pan(s, i).static_force_N; })))
                   .range(0.0, 2000.0, true)
                   .def(num(120.0)));
   t.push_back(Key(make("pantograph[].head_width_m", T::Float, "m",
                        "string_modal: the contact force spread over this length of wire (the paper's l_F; 0: a point).",
-                       [pan](SceneDesc& s, int i, const Value& v) { pan(s, i).head_width_m = v.number; }))
+                       set_double([pan](SceneDesc& s, int i) -> double& { return pan(s, i).head_width_m; })))
                   .range(0.0, 2.0)
                   .def(num(0.0)));
   t.push_back(
       Key(make("pantograph[].masses_kg", T::FloatArray, "kg", "Masses m1 (head) ... mn, as in the paper's eq. (1)-(3).",
-               [pan](SceneDesc& s, int i, const Value& v) { pan(s, i).masses_kg = v.array; }))
+               set_array([pan](SceneDesc& s, int i) -> std::vector<double>& { return pan(s, i).masses_kg; })))
           .range(0.0, 1000.0, true)
           .min_size(1)
           .max_size(10)
           .gated("pantograph[].kind", lumped, true));
   t.push_back(Key(make("pantograph[].stiffnesses_N_m", T::FloatArray, "N/m",
                        "k_i joins mass i to mass i+1; the last joins the roof.",
-                       [pan](SceneDesc& s, int i, const Value& v) { pan(s, i).stiffnesses_N_m = v.array; }))
+                       set_array([pan](SceneDesc& s, int i) -> std::vector<double>& { return pan(s, i).stiffnesses_N_m; })))
                   .range(0.0, 1e8)
                   .min_size(1)
                   .max_size(10)
                   .gated("pantograph[].kind", lumped, true));
   t.push_back(Key(make("pantograph[].dampings_Ns_m", T::FloatArray, "N s/m", "c_i, same layout as the stiffnesses.",
-                       [pan](SceneDesc& s, int i, const Value& v) { pan(s, i).dampings_Ns_m = v.array; }))
+                       set_array([pan](SceneDesc& s, int i) -> std::vector<double>& { return pan(s, i).dampings_Ns_m; })))
                   .range(0.0, 1e6)
                   .min_size(1)
                   .max_size(10)
                   .gated("pantograph[].kind", lumped, true));
   t.push_back(Key(make("pantograph[].aero_force_N", T::FloatArray, "N",
                        "Aerodynamic uplift on the head, c0 + c1 v + c2 v^2 with v in km/h.",
-                       [pan](SceneDesc& s, int i, const Value& v) { pan(s, i).aero_force_N = v.array; }))
+                       set_array([pan](SceneDesc& s, int i) -> std::vector<double>& { return pan(s, i).aero_force_N; })))
                   .range(-1e4, 1e4)
                   .min_size(3)
                   .max_size(3)

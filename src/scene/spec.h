@@ -70,6 +70,8 @@ struct KeySpec {
   std::string doc;                       ///< one line for the reference
   /// Store the value; index is the pantograph number for per-pantograph keys.
   std::function<void(SceneDesc&, int index, const Value&)> set;
+  /// Read the value back (the same field `set` writes).
+  std::function<Value(const SceneDesc&, int index)> get;
 };
 
 /// Every scene key, in reference order.

@@ -227,7 +227,7 @@ TEST_CASE("fe: two pantographs 200 m apart are solved together; the trailing one
   s.pantographs.push_back(trailing);
   s.analysis.window_start_m = 240.0;
   s.analysis.window_end_m = 360.0;
-  const Run both = run_scene(s);
+  const Run both = run_scene(finish_scene(s));
   REQUIRE(both.metrics.pantographs.size() == 2);
   const auto& lead = both.metrics.pantographs[0];
   const auto& trail = both.metrics.pantographs[1];

@@ -144,7 +144,7 @@ TEST_CASE("string_modal: two constant forces on a catenary answer as the sum of 
   SceneDesc sb = scene(trail_alone);
   sb.run.start_m = 0.0;
   sb.run.end_m -= 60.0;
-  const Run b = run_scene(sb);
+  const Run b = run_scene(finish_scene(sb));
   REQUIRE(both.rec.slack_droppers.back() == 0);
   const auto& u = both.rec.support_uplift_m[0];
   for (std::size_t k = 0; k < b.rec.time_s.size(); k += 50)

@@ -1,0 +1,143 @@
+// finish_scene(): a SceneDesc built in code goes through the loader itself. It is written out
+// as the TOML text a user would write (every key through the spec table, those at their default
+// left out), and that text is loaded: the same checks, messages and derived defaults as a file.
+// The loaded scene carries a fingerprint of its values, which build_model() checks.
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <sstream>
+
+#include "spec.h"
+#include "wirewave/scene.h"
+
+namespace wirewave {
+
+namespace {
+
+// a double as TOML text that reads back to the same double (17 significant digits round-trip;
+// a float keeps a '.' or an exponent so that TOML reads a float)
+std::string exact_number(double x, bool is_float) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  std::string s = buf;
+  if (is_float && s.find_first_of(".e") == std::string::npos) s += ".0";
+  return s;
+}
+
+// a TOML basic string
+std::string quoted(const std::string& text) {
+  std::string out = "\"";
+  for (unsigned char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += static_cast<char>(c);
+    } else if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out + "\"";
+}
+
+std::string toml_value(const spec::KeySpec& k, const spec::Value& v) {
+  switch (k.type) {
+    case spec::ValueType::String:
+      return quoted(v.text);
+    case spec::ValueType::Int:
+      return exact_number(v.number, false);
+    case spec::ValueType::Float:
+      return exact_number(v.number, true);
+    case spec::ValueType::FloatArray: {
+      std::string s = "[";
+      for (std::size_t i = 0; i < v.array.size(); ++i) s += (i ? ", " : "") + exact_number(v.array[i], true);
+      return s + "]";
+    }
+  }
+  return "";
+}
+
+bool same(const spec::KeySpec& k, const spec::Value& a, const spec::Value& b) {
+  switch (k.type) {
+    case spec::ValueType::String:
+      return a.text == b.text;
+    case spec::ValueType::FloatArray:
+      return a.array == b.array;
+    default:
+      return a.number == b.number;
+  }
+}
+
+// whether a gated key applies to this scene (the loader's rule)
+bool applies(const spec::KeySpec& k, const SceneDesc& s, int index) {
+  if (k.gate_key.empty()) return true;
+  std::string value;
+  if (k.gate_key == "catenary.kind") value = s.catenary.kind;
+  if (k.gate_key == "pantograph[].kind" && index >= 0) value = s.pantographs[static_cast<std::size_t>(index)].kind;
+  for (const auto& g : k.gate_values)
+    if (g == value) return true;
+  return false;
+}
+
+// the scene as TOML: root keys dotted, then one [[pantograph]] table each, then [provenance];
+// `all` writes every applicable key (for the fingerprint), else those a user would have to write
+std::string scene_toml(const SceneDesc& s, bool all) {
+  SceneDesc blank;  // the initial values: a derived key holding one counts as not given
+  blank.pantographs.resize(s.pantographs.size());
+  std::ostringstream root, pans;
+  std::vector<std::ostringstream> pan(s.pantographs.size());
+  for (const auto& k : spec::keys()) {
+    const bool per_pan = k.key.compare(0, 12, "pantograph[]") == 0;
+    const int n = per_pan ? static_cast<int>(s.pantographs.size()) : 1;
+    for (int i = 0; i < n; ++i) {
+      const int index = per_pan ? i : -1;
+      if (!applies(k, s, index)) continue;
+      const spec::Value v = k.get(s, index);
+      if (!all) {
+        if (k.default_value && same(k, v, *k.default_value)) continue;
+        if (!k.default_value && !k.default_note.empty() && same(k, v, k.get(blank, index))) continue;
+      }
+      if (per_pan)
+        pan[static_cast<std::size_t>(i)] << k.key.substr(13) << " = " << toml_value(k, v) << "\n";
+      else
+        root << k.key << " = " << toml_value(k, v) << "\n";
+    }
+  }
+  std::string out = root.str();
+  for (auto& p : pan) out += "\n[[pantograph]]\n" + p.str();
+  if (!s.provenance.empty()) {
+    out += "\n[provenance]\n";
+    for (const auto& [key, text] : s.provenance) out += quoted(key) + " = " + quoted(text) + "\n";
+  }
+  return out;
+}
+
+// FNV-1a over the scene's full text: any change of a key's value changes it
+std::uint64_t fingerprint(const SceneDesc& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : scene_toml(s, true)) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+}  // namespace
+
+SceneDesc finish_scene(const SceneDesc& scene, const std::string& origin) {
+  return load_scene_text(scene_toml(scene, false), origin);
+}
+
+std::string scene_text(const SceneDesc& scene) { return scene_toml(scene, false); }
+
+void stamp_finished(SceneDesc& scene) { scene.validated_fingerprint = fingerprint(scene); }
+
+bool is_finished(const SceneDesc& scene) {
+  return scene.validated_fingerprint != 0 && scene.validated_fingerprint == fingerprint(scene);
+}
+
+}  // namespace wirewave

@@ -55,6 +55,8 @@ configure_file(src/version.cpp.in ${CMAKE_BINARY_DIR}/generated/version.cpp @ONL
 # the library: all logic
 add_library(wirewave_lib
   ${CMAKE_BINARY_DIR}/generated/version.cpp
+  src/base/interrupt.cpp
+  src/scene/error.cpp
   src/scene/spec.cpp
   src/scene/parse.cpp
   src/scene/finish.cpp
@@ -83,13 +85,11 @@ add_library(wirewave_lib
   src/io/read_simulation.cpp
   src/io/png.cpp
   src/io/csv.cpp
-  src/io/interrupt.cpp
   src/io/output_folder.cpp
   src/render/frames.cpp
   src/render/draw_list.cpp
   src/render/gl_backend.cpp
   src/render/video.cpp
-  src/render/report_animation.cpp
   src/study/study.cpp
   src/study/run_study.cpp
   src/study/study_report.cpp
@@ -98,6 +98,7 @@ add_library(wirewave_lib
   src/plot/figures.cpp
   src/plot/spectrum.cpp
   src/report/report.cpp
+  src/report/report_animation.cpp
 )
 set_target_properties(wirewave_lib PROPERTIES OUTPUT_NAME wirewave)
 target_include_directories(wirewave_lib PUBLIC include)

@@ -1,5 +1,6 @@
 #pragma once
 // Recording: what a run produced, sampled at t_k = k * sample interval (never accumulated).
+#include <utility>
 #include <vector>
 
 #include "wirewave/model.h"
@@ -13,16 +14,6 @@ struct PantographTrace {
   std::vector<double> contact_force_N;      ///< raw contact force [N]
   std::vector<double> head_displacement_m;  ///< head height above the wire's static height [m]
   std::vector<double> wire_uplift_m;        ///< contact-wire uplift at the contact point [m]
-};
-
-/// The wires at one instant: uplift from static equilibrium at every station of `field_x_m`.
-struct WireSnapshot {
-  double time_s = 0.0;
-  std::vector<double> contact_m;    ///< contact-wire uplift [m]
-  std::vector<double> messenger_m;  ///< messenger uplift [m] (empty where the model has none)
-  std::vector<double> stitch_m;     ///< stitch-wire uplift [m] (fe model on a stitched catenary)
-  std::vector<double> dropper_force_N;  ///< force in each dropper, line order, 0 when slack [N]
-                                        ///< (empty where the model has no dropper forces)
 };
 
 /// A whole run.
@@ -72,5 +63,22 @@ std::vector<const WireSnapshot*> snapshots_at_steps(const Model& model, const Re
 
 /// Steps at which the leading pantograph is nearest to each of `positions_m`.
 std::vector<long> steps_at_positions(const Model& model, const std::vector<double>& positions_m);
+
+/// The step at or just before time t, and the weight (0..1) of the next one.
+std::pair<long, double> step_at_time(const Model& model, double t_s);
+
+/// Number of frames of a run at `fps`: t_k = k / fps for every t_k within the run.
+long frame_count(const Model& model, double fps);
+
+/// The steps whose wire field the frames need: the two around every frame time.
+std::vector<long> frame_field_steps(const Model& model, double fps);
+
+/// Whether the run kept the wire field at every step frame_field_steps(model, fps) names.
+bool has_frame_fields(const Model& model, const Recording& rec, double fps);
+
+/// The steps whose wire field a run keeps (the one rule for simulate, report and their
+/// read-back): the report's instants (wire_shape_positions), and with `frames` the two steps
+/// around every frame at the scene's render.fps; sorted, unique.
+std::vector<long> kept_field_steps(const Model& model, bool frames);
 
 }  // namespace wirewave

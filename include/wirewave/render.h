@@ -12,7 +12,6 @@
 
 #include "wirewave/model.h"
 #include "wirewave/recording.h"
-#include "wirewave/report.h"
 
 namespace wirewave {
 
@@ -42,15 +41,6 @@ struct FrameState {
   std::vector<double> dropper_force_N;                   ///< per dropper, 0 when slack (may be empty)
   std::vector<PantographState> pantographs;
 };
-
-/// Number of frames of a run at `fps`: t_k = k / fps for every t_k within the run.
-long frame_count(const Model& model, double fps);
-
-/// The steps whose wire field the frames need: the two around every frame time.
-std::vector<long> frame_field_steps(const Model& model, double fps);
-
-/// Whether the run kept the wire field at every step frame_field_steps(model, fps) names.
-bool has_frame_fields(const Model& model, const Recording& rec, double fps);
 
 /// The frames' states at t_k = k / fps exactly: the wire field interpolated in time between the
 /// two recorded steps around t_k, the pantographs between the two samples around it.
@@ -176,11 +166,6 @@ bool ffmpeg_available();
 /// is not on the PATH: a run that cannot make its video is refused before it starts.
 void require_ffmpeg(const std::string& what_needs_it);
 
-/// The animation of a report, written into `dir`: every frame of the run at the scene's render
-/// settings (follow view) as an MP4 with a GIF fallback (when ffmpeg is there), a poster, and key
-/// frames at the largest contact-wire uplift, the first contact loss and a support passed in the
-/// evaluation window. The run must have kept frame_field_steps at the scene's fps.
-ReportAnimation write_report_animation(const std::string& dir, const Model& model, const Recording& rec);
 
 /// A small looping GIF preview (palette from the video) of an MP4; throws RunError on failure.
 void gif_from_video(const std::string& mp4_path, const std::string& gif_path, int width_px, double fps);

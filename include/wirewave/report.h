@@ -58,6 +58,12 @@ struct ReportAnimation {
   std::vector<KeyFrame> key_frames;  ///< max uplift, first contact loss, passing a support
 };
 
+/// The animation of a report, written into `dir`: every frame of the run at the scene's render
+/// settings (follow view) as an MP4 with a GIF fallback (when ffmpeg is there), a poster, and key
+/// frames at the largest contact-wire uplift, the first contact loss and a support passed in the
+/// evaluation window. The run must have kept frame_field_steps at the scene's fps.
+ReportAnimation write_report_animation(const std::string& dir, const Model& model, const Recording& rec);
+
 /// Makes the animation inside the report's (temporary) folder.
 using AnimationMaker = std::function<ReportAnimation(const std::string& dir)>;
 

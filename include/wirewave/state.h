@@ -32,6 +32,16 @@ struct SparseVector {
 /// Forces on the catenary as (where, amplitude [N]) pairs.
 using SparseForces = std::vector<std::pair<SparseVector, double>>;
 
+/// The wires at one instant: uplift from static equilibrium at every station of `field_x_m`.
+struct WireSnapshot {
+  double time_s = 0.0;
+  std::vector<double> contact_m;    ///< contact-wire uplift [m]
+  std::vector<double> messenger_m;  ///< messenger uplift [m] (empty where the model has none)
+  std::vector<double> stitch_m;     ///< stitch-wire uplift [m] (fe model on a stitched catenary)
+  std::vector<double> dropper_force_N;  ///< force in each dropper, line order, 0 when slack [N]
+                                        ///< (empty where the model has no dropper forces)
+};
+
 /// What a catenary model keeps between steps only to save work (factor columns, mode shapes at
 /// the heads). It is not part of a State's value: results never depend on it, and a copied State
 /// starts with an empty one.

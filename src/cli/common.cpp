@@ -61,13 +61,7 @@ CompletedRun run_scene(const SceneArgs& args, const std::string& label, bool fra
   Model model = build_model(scene, budget_of(args));
   CompletedRun r{std::move(scene), std::move(model), {}, {}};
   tell_before_run(args, r.model);
-  std::vector<long> steps = steps_at_positions(r.model, wire_shape_positions(r.model));
-  if (frames) {
-    const auto more = frame_field_steps(r.model, r.scene.render.fps);
-    steps.insert(steps.end(), more.begin(), more.end());
-    std::sort(steps.begin(), steps.end());
-    steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
-  }
+  const std::vector<long> steps = kept_field_steps(r.model, frames);
   {
     Progress bar(args.quiet, label);  // ends its line before anything else is printed
     r.rec = simulate(r.model, [&](double f) { bar(f); }, steps);

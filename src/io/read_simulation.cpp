@@ -18,7 +18,6 @@
 #include "../scene/toml_file.h"
 #include "wirewave/error.h"
 #include "wirewave/output.h"
-#include "wirewave/render.h"
 #include "wirewave/recording.h"
 
 namespace wirewave {
@@ -150,19 +149,6 @@ void check_rows(const Table& t, std::size_t expected, const std::string& what) {
              "; the file is cut: " + kRemake + ")");
 }
 
-// the steps whose wire field simulate keeps: the report's instants, and with --frames the two
-// steps around every frame at render.fps (as cli::run_scene asks for them)
-std::vector<long> kept_steps(const Model& m, bool frames) {
-  std::vector<long> steps = steps_at_positions(m, wire_shape_positions(m));
-  if (frames) {
-    const auto more = frame_field_steps(m, m.scene().render.fps);
-    steps.insert(steps.end(), more.begin(), more.end());
-  }
-  std::sort(steps.begin(), steps.end());
-  steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
-  return steps;
-}
-
 // a header field of frames.bin: digits only, no sign, no more than 18 of them
 bool read_count(const std::string& token, std::size_t& out) {
   if (token.empty() || token.size() > 18 || token.find_first_not_of("0123456789") != std::string::npos) return false;
@@ -217,7 +203,7 @@ void read_frames(const std::string& path, const Model& m, const std::vector<doub
                            : std::to_string((size - fixed) / per_snapshot) + " snapshots and " +
                                  std::to_string((size - fixed) % per_snapshot) + " bytes over") +
              "): the file is cut or edited (" + kRemakeFrames + ")");
-  const std::vector<long> steps = kept_steps(m, true);
+  const std::vector<long> steps = kept_field_steps(m, true);
   if (count != steps.size())
     fail(path, 1, 1, "header",
          std::to_string(count) + " snapshots, the run at render.fps = " + std::to_string(m.scene().render.fps) +
@@ -267,7 +253,7 @@ void read_frames(const std::string& path, const Model& m, const std::vector<doub
 // wire_shapes.csv: the snapshots at the report's instants one after the other, each over every
 // station in order, the messenger in every row or in none
 void read_wire_shapes(const std::string& path, const Model& m, const std::vector<double>& stations, Recording& rec) {
-  const std::vector<long> steps = kept_steps(m, false);
+  const std::vector<long> steps = kept_field_steps(m, false);
   const std::size_t n = stations.size(), expected = steps.size() * n;
   const Table t = read_table(path, {"time_s", "position_m", "contact_uplift_m", "messenger_uplift_m"}, expected,
                              {false, false, false, true}, true);

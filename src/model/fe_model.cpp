@@ -8,7 +8,7 @@
 #include <unordered_map>
 
 #include "../linalg/block_tridiag.h"
-#include "catenary_model.h"
+#include "wirewave/catenary_model.h"
 #include "fe_catenary.h"
 #include "fe_stepper.h"
 #include "wirewave/error.h"

@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "../scene/validate.h"
-#include "catenary_model.h"
+#include "wirewave/catenary_model.h"
 
 namespace wirewave {
 

@@ -3,7 +3,7 @@
 // The wire's answer is quasi-static: uplift e(x) F under the head, G(x_s, x) F at the supports.
 #include <algorithm>
 
-#include "catenary_model.h"
+#include "wirewave/catenary_model.h"
 
 namespace wirewave {
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <memory>
 
-#include "catenary_model.h"
+#include "wirewave/catenary_model.h"
 #include "sine_points.h"
 #include "string_modal.h"
 #include "wide_loops.h"

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "../model/catenary_model.h"
+#include "wirewave/catenary_model.h"
 
 namespace wirewave {
 
@@ -96,6 +96,45 @@ std::vector<long> steps_at_positions(const Model& m, const std::vector<double>& 
     out.push_back(std::clamp(std::lround((x - m.scene().run.start_m) / per_step), 0L, m.steps()));
   std::sort(out.begin(), out.end());
   return out;
+}
+
+std::pair<long, double> step_at_time(const Model& m, double t) {
+  const double s = t / m.time_step_s();
+  long k = static_cast<long>(std::floor(s + 1e-9));
+  k = std::clamp(k, 0L, m.steps());
+  const double a = std::clamp(s - static_cast<double>(k), 0.0, 1.0);
+  return {k, a < 1e-9 ? 0.0 : a};
+}
+
+long frame_count(const Model& m, double fps) { return static_cast<long>(std::floor(m.duration_s() * fps + 1e-9)) + 1; }
+
+std::vector<long> frame_field_steps(const Model& m, double fps) {
+  std::vector<long> steps;
+  const long n = frame_count(m, fps);
+  for (long k = 0; k < n; ++k) {
+    const auto [s, w] = step_at_time(m, static_cast<double>(k) / fps);
+    steps.push_back(s);
+    if (w > 0 && s < m.steps()) steps.push_back(s + 1);
+  }
+  std::sort(steps.begin(), steps.end());
+  steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
+  return steps;
+}
+
+bool has_frame_fields(const Model& m, const Recording& rec, double fps) {
+  const auto steps = frame_field_steps(m, fps);
+  return snapshots_at_steps(m, rec, steps).size() == steps.size();
+}
+
+std::vector<long> kept_field_steps(const Model& m, bool frames) {
+  std::vector<long> steps = steps_at_positions(m, wire_shape_positions(m));
+  if (frames) {
+    const auto more = frame_field_steps(m, m.scene().render.fps);
+    steps.insert(steps.end(), more.begin(), more.end());
+  }
+  std::sort(steps.begin(), steps.end());
+  steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
+  return steps;
 }
 
 }  // namespace wirewave

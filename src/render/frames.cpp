@@ -28,17 +28,7 @@ const char* view_name(View v) {
   return "?";
 }
 
-long frame_count(const Model& m, double fps) { return static_cast<long>(std::floor(m.duration_s() * fps + 1e-9)) + 1; }
-
 namespace {
-// the step at or just before t, and the weight of the next one
-std::pair<long, double> step_of(const Model& m, double t) {
-  const double s = t / m.time_step_s();
-  long k = static_cast<long>(std::floor(s + 1e-9));
-  k = std::clamp(k, 0L, m.steps());
-  const double a = std::clamp(s - static_cast<double>(k), 0.0, 1.0);
-  return {k, a < 1e-9 ? 0.0 : a};
-}
 
 std::vector<double> blend(const std::vector<double>& a, const std::vector<double>& b, double w) {
   if (w == 0.0 || b.size() != a.size()) return a;
@@ -57,24 +47,6 @@ double at_time(const std::vector<double>& series, double sample_s, double t) {
 }
 }  // namespace
 
-std::vector<long> frame_field_steps(const Model& m, double fps) {
-  std::vector<long> steps;
-  const long n = frame_count(m, fps);
-  for (long k = 0; k < n; ++k) {
-    const auto [s, w] = step_of(m, static_cast<double>(k) / fps);
-    steps.push_back(s);
-    if (w > 0 && s < m.steps()) steps.push_back(s + 1);
-  }
-  std::sort(steps.begin(), steps.end());
-  steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
-  return steps;
-}
-
-bool has_frame_fields(const Model& m, const Recording& rec, double fps) {
-  const auto steps = frame_field_steps(m, fps);
-  return snapshots_at_steps(m, rec, steps).size() == steps.size();
-}
-
 std::vector<FrameState> frame_states(const Model& m, const Recording& rec, double fps) {
   std::vector<FrameState> out;
   const long n = frame_count(m, fps);
@@ -88,7 +60,7 @@ std::vector<FrameState> frame_states(const Model& m, const Recording& rec, doubl
   };
   for (long k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) / fps;  // exact, never accumulated
-    const auto [s, w] = step_of(m, t);
+    const auto [s, w] = step_at_time(m, t);
     const WireSnapshot& a = snapshot(s);
     const WireSnapshot& b = w > 0 ? snapshot(s + 1) : a;
     FrameState f;

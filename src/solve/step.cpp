@@ -5,7 +5,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "../model/catenary_model.h"
+#include "wirewave/catenary_model.h"
 #include "wirewave/error.h"
 
 namespace wirewave {

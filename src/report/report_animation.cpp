@@ -7,6 +7,7 @@
 
 #include "wirewave/png.h"
 #include "wirewave/render.h"
+#include "wirewave/report.h"
 
 namespace wirewave {
 

@@ -1,6 +1,7 @@
 #pragma once
-// The one interface of the three catenary models (stiffness, string_modal, fe): what each
-// supplies to the shared step (src/solve/step.cpp) and to the recorder (src/record/).
+// The one interface of the three catenary models (stiffness, string_modal, fe; one file each in
+// src/model/): what each supplies to the shared step (src/solve/step.cpp) and to the recorder
+// (src/record/). Nothing outside src/model/ asks which model it is.
 //
 // A virtual class, not a std::variant: the step calls a handful of coarse functions per step
 // (each doing O(wire) work), so a virtual call costs nothing measurable; a new model is one new
@@ -10,7 +11,6 @@
 #include <vector>
 
 #include "wirewave/model.h"
-#include "wirewave/recording.h"
 #include "wirewave/state.h"
 
 namespace wirewave {

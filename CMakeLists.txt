@@ -13,17 +13,34 @@ option(WIREWAVE_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(WIREWAVE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WIREWAVE_NATIVE "Tune for this machine's CPU (-march=native): faster, not portable" OFF)
 
-# dependencies: Debian packages only (scripts/bootstrap.sh installs them)
+option(WIREWAVE_BUILD_VIZ "Build the visualisation library (plot, render: Cairo, libpng, OSMesa)" ON)
+option(WIREWAVE_BUILD_APP "Build the application: report, studies and the wirewave executable (CLI11)" ON)
+option(WIREWAVE_BUILD_TESTS "Build the tests and the examples (Catch2; needs the application)" ON)
+if(WIREWAVE_BUILD_APP AND NOT WIREWAVE_BUILD_VIZ)
+  message(FATAL_ERROR "WIREWAVE_BUILD_APP needs WIREWAVE_BUILD_VIZ")
+endif()
+if(WIREWAVE_BUILD_TESTS AND NOT WIREWAVE_BUILD_APP)
+  message(FATAL_ERROR "WIREWAVE_BUILD_TESTS needs WIREWAVE_BUILD_APP")
+endif()
+
+# dependencies: Debian packages only (scripts/bootstrap.sh installs them); each library needs
+# only its own (the core: Eigen and toml++)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(CLI11 REQUIRED)
-find_package(Catch2 2 REQUIRED)
 find_package(tomlplusplus REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg)
-pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
-# OSMesa alone provides the GL symbols: linking libGL too makes glGetString return NULL
-# (rendering-notes.md), so never OpenGL::GL
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+if(WIREWAVE_BUILD_VIZ)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg)
+  pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+  # OSMesa alone provides the GL symbols: linking libGL too makes glGetString return NULL
+  # (rendering-notes.md), so never OpenGL::GL
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+endif()
+if(WIREWAVE_BUILD_APP)
+  find_package(CLI11 REQUIRED)
+endif()
+if(WIREWAVE_BUILD_TESTS)
+  find_package(Catch2 2 REQUIRED)
+endif()
 
 # warnings and sanitizers apply to every target of this project
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wfloat-conversion)
@@ -52,8 +69,10 @@ if(NOT WIREWAVE_GIT_COMMIT)
 endif()
 configure_file(src/version.cpp.in ${CMAKE_BINARY_DIR}/generated/version.cpp @ONLY)
 
-# the library: all logic
-add_library(wirewave_lib
+include(GNUInstallDirs)
+
+# the core library: scene, model, solve, record, metrics, CSV/JSON output (Eigen and toml++, both private)
+add_library(wirewave_core
   ${CMAKE_BINARY_DIR}/generated/version.cpp
   src/base/interrupt.cpp
   src/scene/error.cpp
@@ -83,44 +102,92 @@ add_library(wirewave_lib
   src/metrics/validation.cpp
   src/io/output.cpp
   src/io/read_simulation.cpp
-  src/io/png.cpp
   src/io/csv.cpp
   src/io/output_folder.cpp
-  src/render/frames.cpp
-  src/render/draw_list.cpp
-  src/render/gl_backend.cpp
-  src/render/video.cpp
-  src/study/study.cpp
-  src/study/run_study.cpp
-  src/study/study_report.cpp
-  src/plot/figure.cpp
-  src/plot/cairo_render.cpp
-  src/plot/figures.cpp
-  src/plot/spectrum.cpp
-  src/report/report.cpp
-  src/report/report_animation.cpp
 )
-set_target_properties(wirewave_lib PROPERTIES OUTPUT_NAME wirewave)
-target_include_directories(wirewave_lib PUBLIC include)
-target_link_libraries(wirewave_lib PUBLIC tomlplusplus::tomlplusplus PRIVATE Eigen3::Eigen PkgConfig::CAIRO PkgConfig::PNG PkgConfig::OSMESA)
-target_compile_definitions(wirewave_lib PUBLIC
-  WIREWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_library(wirewave::core ALIAS wirewave_core)
+set_target_properties(wirewave_core PROPERTIES EXPORT_NAME core)
+target_include_directories(wirewave_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(wirewave_core PRIVATE Eigen3::Eigen tomlplusplus::tomlplusplus)
+set(wirewave_installed wirewave_core)
 
-# the executable: a thin CLI11 layer, one file per subcommand
-add_executable(wirewave
-  src/cli/main.cpp
-  src/cli/common.cpp
-  src/cli/cmd_check.cpp
-  src/cli/cmd_simulate.cpp
-  src/cli/cmd_bench.cpp
-  src/cli/cmd_scene_reference.cpp
-  src/cli/cmd_validate.cpp
-  src/cli/cmd_plot.cpp
-  src/cli/cmd_report.cpp
-  src/cli/cmd_sweep.cpp
-  src/cli/cmd_render.cpp
-)
-target_link_libraries(wirewave PRIVATE wirewave_lib CLI11::CLI11)
+# the visualisation library: figures (Cairo, PNG, SVG) and frames (OSMesa), video through ffmpeg
+if(WIREWAVE_BUILD_VIZ)
+  add_library(wirewave_viz
+    src/plot/png.cpp
+    src/plot/figure.cpp
+    src/plot/cairo_render.cpp
+    src/plot/figures.cpp
+    src/plot/spectrum.cpp
+    src/render/frames.cpp
+    src/render/draw_list.cpp
+    src/render/gl_backend.cpp
+    src/render/video.cpp
+  )
+  add_library(wirewave::viz ALIAS wirewave_viz)
+  set_target_properties(wirewave_viz PROPERTIES EXPORT_NAME viz)
+  target_link_libraries(wirewave_viz PUBLIC wirewave_core PRIVATE Eigen3::Eigen PkgConfig::CAIRO PkgConfig::PNG
+                                                                  PkgConfig::OSMESA)
+  list(APPEND wirewave_installed wirewave_viz)
+endif()
+
+if(WIREWAVE_BUILD_APP)
+  # the application's library: reports and studies (worker processes, ffmpeg)
+  add_library(wirewave_app STATIC
+    src/report/report.cpp
+    src/report/report_animation.cpp
+    src/study/study.cpp
+    src/study/run_study.cpp
+    src/study/study_report.cpp
+  )
+  target_link_libraries(wirewave_app PUBLIC wirewave_viz PRIVATE tomlplusplus::tomlplusplus)
+
+  # the executable: a thin CLI11 layer, one file per subcommand; it finds its bundled scenes
+  # where it is (the build tree links them into share/wirewave, the install puts them there)
+  add_executable(wirewave
+    src/cli/main.cpp
+    src/cli/common.cpp
+    src/cli/cmd_check.cpp
+    src/cli/cmd_simulate.cpp
+    src/cli/cmd_bench.cpp
+    src/cli/cmd_scene_reference.cpp
+    src/cli/cmd_validate.cpp
+    src/cli/cmd_plot.cpp
+    src/cli/cmd_report.cpp
+    src/cli/cmd_sweep.cpp
+    src/cli/cmd_render.cpp
+  )
+  target_link_libraries(wirewave PRIVATE wirewave_app CLI11::CLI11)
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/wirewave)
+  file(CREATE_LINK ${CMAKE_SOURCE_DIR}/scenes ${CMAKE_BINARY_DIR}/share/wirewave/scenes SYMBOLIC)
+  install(TARGETS wirewave RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+# install: headers, libraries, bundled scenes and a CMake package (find_package(wirewave),
+# wirewave::core and wirewave::viz)
+include(CMakePackageConfigHelpers)
+install(TARGETS ${wirewave_installed} EXPORT wirewaveTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# the headers of the installed libraries (report.h and study.h belong to the application)
+set(wirewave_not_installed PATTERN report.h EXCLUDE PATTERN study.h EXCLUDE)
+if(NOT WIREWAVE_BUILD_VIZ)
+  list(APPEND wirewave_not_installed PATTERN figure.h EXCLUDE PATTERN plots.h EXCLUDE PATTERN png.h EXCLUDE
+       PATTERN render.h EXCLUDE)
+endif()
+install(DIRECTORY include/wirewave DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} ${wirewave_not_installed})
+install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wirewave/scenes)
+install(EXPORT wirewaveTargets NAMESPACE wirewave:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wirewave)
+set(WIREWAVE_WITH_VIZ ${WIREWAVE_BUILD_VIZ})
+configure_package_config_file(cmake/wirewaveConfig.cmake.in ${CMAKE_BINARY_DIR}/wirewaveConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wirewave)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/wirewaveConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/wirewaveConfig.cmake ${CMAKE_BINARY_DIR}/wirewaveConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wirewave)
+
+if(NOT WIREWAVE_BUILD_TESTS)
+  return()
+endif()
 
 # tests: one Catch2 binary registered with CTest
 enable_testing()
@@ -152,10 +219,15 @@ add_executable(wirewave_tests
   tests/render/test_render.cpp
 )
 target_include_directories(wirewave_tests PRIVATE src)
-target_link_libraries(wirewave_tests PRIVATE wirewave_lib Catch2::Catch2 Eigen3::Eigen PkgConfig::CAIRO)
+target_link_libraries(wirewave_tests PRIVATE wirewave_app Catch2::Catch2 Eigen3::Eigen PkgConfig::CAIRO)
 target_compile_definitions(wirewave_tests PRIVATE
   WIREWAVE_EXE="$<TARGET_FILE:wirewave>"
+  WIREWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   WIREWAVE_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
 add_dependencies(wirewave_tests wirewave)
 include(Catch)
 catch_discover_tests(wirewave_tests)
+
+# the examples: small programs on the public headers only, built here and run as tests (CI also
+# builds them alone against an installed package)
+add_subdirectory(examples)

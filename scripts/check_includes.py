@@ -20,12 +20,12 @@ HEADER_STAGE = {
     "recording": "record",
     "simulate": "solve", "step": "solve",
     "metrics": "metrics", "filter": "metrics", "validation": "metrics",
-    "output": "io", "output_folder": "io", "png": "io",
-    "figure": "plot", "plots": "plot",
+    "output": "io", "output_folder": "io",
+    "figure": "plot", "plots": "plot", "png": "plot",
     "render": "render",
     "report": "report",
     "study": "study",
-    "wirewave": "cli",  # the umbrella header: everything
+    "wirewave": "io",  # the umbrella header of the core library
 }
 root = pathlib.Path(__file__).resolve().parent.parent
 include = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)

@@ -28,7 +28,7 @@ int validate(const ValidateArgs& args) {
   for (std::size_t ci = 0; ci < cases.size(); ++ci) {
     const auto& c = cases[ci];
     SceneArgs sa;
-    sa.scene = std::string(WIREWAVE_SOURCE_DIR) + "/scenes/" + c.scene_file;
+    sa.scene = scenes_dir() + "/" + c.scene_file;
     sa.sets = {"run.model=\"fe\""};
     sa.sets.insert(sa.sets.end(), args.sets.begin(), args.sets.end());
     sa.quiet = args.quiet;

@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 
@@ -16,7 +18,25 @@
 
 namespace wirewave::cli {
 
-std::string default_scene_path() { return std::string(WIREWAVE_SOURCE_DIR) + "/scenes/en50318_2002_250.toml"; }
+// the bundled scenes, found from where the executable is: WIREWAVE_DATA_DIR if set, else
+// <exe dir>/share/wirewave (the build tree links the source's scenes there), else
+// <exe dir>/../share/wirewave (an install); shown as the real path (links resolved)
+std::string scenes_dir() {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> candidates;
+  if (const char* env = std::getenv("WIREWAVE_DATA_DIR"); env && *env) candidates.emplace_back(env);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    candidates.push_back(exe.parent_path() / "share" / "wirewave");
+    candidates.push_back(exe.parent_path().parent_path() / "share" / "wirewave");
+  }
+  for (const auto& c : candidates)
+    if (fs::is_directory(c / "scenes", ec)) return fs::weakly_canonical(c / "scenes", ec).string();
+  return candidates.empty() ? std::string("scenes") : (candidates.back() / "scenes").string();
+}
+
+std::string default_scene_path() { return scenes_dir() + "/en50318_2002_250.toml"; }
 
 void add_scene_args(CLI::App* app, SceneArgs& args, bool scene_required) {
   auto* opt = app->add_option("scene", args.scene, "scene file (TOML, see docs/scene-reference.md)");

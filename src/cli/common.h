@@ -58,6 +58,8 @@ int guarded(const std::function<int()>& body);
 
 /// The bundled default scene (the EN 50318:2002 reference case at 250 km/h).
 std::string default_scene_path();
+/// The folder of the bundled scenes (next to the executable, in the build tree or an install).
+std::string scenes_dir();
 
 /// A progress bar on stderr, shown only on a terminal and only once a run has taken > 1 s.
 class Progress {

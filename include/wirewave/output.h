@@ -7,6 +7,7 @@
 #include "wirewave/output_folder.h"
 #include "wirewave/model.h"
 #include "wirewave/recording.h"
+#include "wirewave/validation.h"
 
 namespace wirewave {
 
@@ -73,5 +74,23 @@ void write_text_file(const std::string& path, const std::string& text);
 
 /// JSON string literal of `s`, escaped.
 std::string json_string(const std::string& s);
+
+/// A number in the CSV and JSON outputs (metrics.json, validation.json, results.csv), the one
+/// rule: 10 significant digits (%.10g; "nan", "inf" as printf writes them). Not a round trip (a
+/// double needs 17 digits for that): ten are far finer than any model or measurement uncertainty
+/// of these statistics, and keep the files readable.
+std::string output_number(double x);
+/// The same for JSON, where a value that is not finite is null.
+std::string json_number(double x);
+
+/// One validation case as run: the case, and its statistics checked.
+struct ValidatedCase {
+  ValidationCase validation;
+  std::vector<CheckedStatistic> checked;
+};
+
+/// validation.json of `wirewave validate`: every case, its statistics against their ranges, and
+/// whether all pass.
+std::string validation_json(const std::vector<ValidatedCase>& cases);
 
 }  // namespace wirewave

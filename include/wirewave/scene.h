@@ -85,6 +85,10 @@ struct AnalysisDesc {
   double window_start_m = 0.0;  ///< evaluation section start [m]
   double window_end_m = 0.0;    ///< evaluation section end [m]
   double lowpass_hz = 20.0;     ///< contact-force low-pass cut-off [Hz]
+
+  /// Whether x lies in the evaluation window, the one test: closed, with 1 nm of slack for
+  /// positions computed as start + v t.
+  bool in_window(double x_m) const { return x_m >= window_start_m - 1e-9 && x_m <= window_end_m + 1e-9; }
 };
 
 /// How to draw (used by the renderer).

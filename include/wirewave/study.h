@@ -183,4 +183,8 @@ MergedStudy read_shares(const std::vector<std::string>& dirs);
 void write_study_report(const std::string& dir, const Study& study, const std::vector<std::string>& header,
                         const std::vector<ResultRow>& rows);
 
+/// A case's folder inside a study's folder: "cases/case_0007" (the one place for the name; the
+/// study report links to it, sweep-merge copies it).
+std::string case_folder(int index);
+
 }  // namespace wirewave

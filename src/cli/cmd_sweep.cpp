@@ -208,8 +208,7 @@ int merge(const MergeArgs& a) {
     write_text_file(dir + "/study.toml", study_toml(st, total, 1, 1));
     // each case's report from the share it belongs to (a stray folder in a share is left behind)
     for (const auto& r : rows) {
-      char name[32];
-      std::snprintf(name, sizeof name, "cases/case_%04d", r.index);
+      const std::string name = case_folder(r.index);
       const fs::path from = fs::path(m.share_dirs[static_cast<std::size_t>(r.index) % m.share_dirs.size()]) / name;
       if (!fs::is_directory(fs::symlink_status(from))) continue;
       fs::create_directories(fs::path(dir) / "cases");

@@ -21,8 +21,7 @@ struct ValidateArgs {
 
 int validate(const ValidateArgs& args) {
   check_output_dir(args.out_dir);  // refused before the runs, not after them
-  std::ostringstream json;
-  json << "{\n  \"schema_version\": 1,\n  \"standard\": \"EN 50318:2002\",\n  \"cases\": [\n";
+  std::vector<ValidatedCase> done;
   bool all_pass = true;
   const auto cases = en50318_2002_cases();
   for (std::size_t ci = 0; ci < cases.size(); ++ci) {
@@ -44,8 +43,6 @@ int validate(const ValidateArgs& args) {
                   m.duration_s() / rec.wall_time_s);
       std::printf("  %-28s %10s   %-16s %s\n", "statistic", "value", "range", "verdict");
     }
-    json << "    {\"scene\": " << json_string(c.scene_file) << ", \"speed_kmh\": " << c.speed_kmh
-         << ", \"source\": " << json_string(c.source) << ",\n     \"statistics\": [\n";
     for (std::size_t i = 0; i < checked.size(); ++i) {
       const auto& s = checked[i];
       all_pass = all_pass && s.pass;
@@ -53,15 +50,11 @@ int validate(const ValidateArgs& args) {
       std::snprintf(range, sizeof range, "%g - %g %s", s.range.lo, s.range.hi, s.range.unit.c_str());
       if (!args.quiet)
         std::printf("  %-28s %10.2f   %-16s %s\n", s.range.label.c_str(), s.value, range, s.pass ? "pass" : "FAIL");
-      json << "       {\"statistic\": " << json_string(s.range.statistic) << ", \"value\": " << s.value
-           << ", \"lo\": " << s.range.lo << ", \"hi\": " << s.range.hi << ", \"unit\": " << json_string(s.range.unit)
-           << ", \"pass\": " << (s.pass ? "true" : "false") << "}" << (i + 1 < checked.size() ? "," : "") << "\n";
     }
-    json << "     ]}" << (ci + 1 < cases.size() ? "," : "") << "\n";
+    done.push_back({c, checked});
   }
-  json << "  ],\n  \"pass\": " << (all_pass ? "true" : "false") << "\n}\n";
-  write_dir_atomically(args.out_dir,
-                       [&](const std::string& dir) { write_text_file(dir + "/validation.json", json.str()); });
+  const std::string json = validation_json(done);
+  write_dir_atomically(args.out_dir, [&](const std::string& dir) { write_text_file(dir + "/validation.json", json); });
   std::printf("%s: every statistic %s its EN 50318:2002 range; wrote %s/validation.json\n", all_pass ? "PASS" : "FAIL",
               all_pass ? "inside" : "not all inside", args.out_dir.c_str());
   return all_pass ? 0 : 1;

@@ -13,15 +13,40 @@
 
 namespace wirewave {
 
-namespace {
-// shortest text that reads back to the same double
-std::string num(double x) {
-  if (!std::isfinite(x)) return "null";
+std::string output_number(double x) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.10g", x);
   return buf;
 }
+
+std::string json_number(double x) { return std::isfinite(x) ? output_number(x) : "null"; }
+
+namespace {
+std::string num(double x) { return json_number(x); }
 }  // namespace
+
+std::string validation_json(const std::vector<ValidatedCase>& cases) {
+  std::ostringstream json;
+  json << "{\n  \"schema_version\": 1,\n  \"standard\": \"EN 50318:2002\",\n  \"cases\": [\n";
+  bool all_pass = true;
+  for (std::size_t ci = 0; ci < cases.size(); ++ci) {
+    const ValidationCase& c = cases[ci].validation;
+    const auto& checked = cases[ci].checked;
+    json << "    {\"scene\": " << json_string(c.scene_file) << ", \"speed_kmh\": " << num(c.speed_kmh)
+         << ", \"source\": " << json_string(c.source) << ",\n     \"statistics\": [\n";
+    for (std::size_t i = 0; i < checked.size(); ++i) {
+      const auto& s = checked[i];
+      all_pass = all_pass && s.pass;
+      json << "       {\"statistic\": " << json_string(s.range.statistic) << ", \"value\": " << num(s.value)
+           << ", \"lo\": " << num(s.range.lo) << ", \"hi\": " << num(s.range.hi)
+           << ", \"unit\": " << json_string(s.range.unit) << ", \"pass\": " << (s.pass ? "true" : "false") << "}"
+           << (i + 1 < checked.size() ? "," : "") << "\n";
+    }
+    json << "     ]}" << (ci + 1 < cases.size() ? "," : "") << "\n";
+  }
+  json << "  ],\n  \"pass\": " << (all_pass ? "true" : "false") << "\n}\n";
+  return json.str();
+}
 
 std::string json_string(const std::string& s) {
   std::string o = "\"";
@@ -126,7 +151,7 @@ std::string elasticity_csv(const Model& m) {
   const auto& e = m.statics().elasticity();
   char buf[64];
   for (std::size_t i = 0; i < x.size(); ++i) {
-    if (x[i] < m.scene().analysis.window_start_m - 1e-9 || x[i] > m.scene().analysis.window_end_m + 1e-9) continue;
+    if (!m.scene().analysis.in_window(x[i])) continue;
     std::snprintf(buf, sizeof buf, "%.4f,%.6e\n", x[i], e[i]);
     out += buf;
   }

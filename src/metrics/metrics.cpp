@@ -59,7 +59,7 @@ Metrics compute_metrics(const Model& m, const Recording& rec, const std::vector<
     pm.max_force_N = -1e300;
     pm.min_force_N = 1e300;
     for (std::size_t k = 0; k < tr.position_m.size(); ++k) {
-      if (tr.position_m[k] < x0 || tr.position_m[k] > x1) continue;
+      if (!m.scene().analysis.in_window(tr.position_m[k])) continue;
       const double f = filtered[i][k];
       sum += f;
       sum2 += f * f;

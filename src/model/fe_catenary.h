@@ -32,7 +32,6 @@ class FeCatenary {
   /// Number of free unknowns.
   int dofs() const { return n_; }
   const Mesh& mesh() const { return topo_.mesh; }
-  const CatenaryTopology& topology() const { return topo_; }
   /// Unknowns per station block: 6 with stitch wires, else 4 (contact wire and messenger).
   int block() const { return scene_.catenary.kind == "stitched" ? 6 : 4; }
   /// Whether (station, local dof) is a free unknown.
@@ -44,8 +43,6 @@ class FeCatenary {
 
   /// Static contact-wire height z at each station (the form-found equilibrium) [m].
   const std::vector<double>& contact_height_m() const { return z_contact_; }
-  /// Static height of the messenger (or stitch wire where it carries droppers) at each station [m].
-  const std::vector<double>& messenger_height_m() const { return z_upper_; }
   /// Static contact-wire height at x by Hermite interpolation of the static profile [m].
   double contact_height_at(double x_m) const;
 

@@ -67,7 +67,7 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
   const auto& mesh = m.statics_->mesh();
   for (std::size_t j = 1; j + 1 < mesh.support_station.size(); ++j) {
     const double x = mesh.x_m[mesh.support_station[j]];
-    if (x >= scene.analysis.window_start_m - 1e-9 && x <= scene.analysis.window_end_m + 1e-9)
+    if (scene.analysis.in_window(x))
       m.window_supports_.push_back(mesh.support_station[j]);
   }
   // the catenary model, and what it knows of the line

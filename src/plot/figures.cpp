@@ -11,7 +11,6 @@ namespace wirewave {
 
 std::vector<NamedFigure> overlaid_force_figures(const Model& m, const std::vector<LabelledForces>& runs) {
   std::vector<NamedFigure> out;
-  const double w0 = m.scene().analysis.window_start_m, w1 = m.scene().analysis.window_end_m;
   for (std::size_t i = 0; i < m.pantographs().size(); ++i) {
     Figure f;
     f.title = "Low-passed contact force of " + m.pantographs()[i].name + ", every model";
@@ -22,7 +21,7 @@ std::vector<NamedFigure> overlaid_force_figures(const Model& m, const std::vecto
       s.label = r.label;
       const auto& tr = r.rec->pantographs[i];
       for (std::size_t k = 0; k < tr.position_m.size(); ++k)
-        if (tr.position_m[k] >= w0 && tr.position_m[k] <= w1) {
+        if (m.scene().analysis.in_window(tr.position_m[k])) {
           s.x.push_back(tr.position_m[k]);
           s.y.push_back((*r.filtered)[i][k]);
         }
@@ -107,7 +106,7 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
     const auto& tr = rec.pantographs[i];
     std::vector<double> f_win;
     for (std::size_t k = 0; k < tr.position_m.size(); ++k)
-      if (tr.position_m[k] >= w0 && tr.position_m[k] <= w1) f_win.push_back(filtered[i][k]);
+      if (m.scene().analysis.in_window(tr.position_m[k])) f_win.push_back(filtered[i][k]);
     if (f_win.size() < 8) continue;
     const double mean = mt.pantographs[i].mean_force_N, sd = mt.pantographs[i].std_force_N;
     {
@@ -142,7 +141,7 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
       const auto raw_win = [&] {
         std::vector<double> r;
         for (std::size_t k = 0; k < tr.position_m.size(); ++k)
-          if (tr.position_m[k] >= w0 && tr.position_m[k] <= w1) r.push_back(tr.contact_force_N[k] - mean);
+          if (m.scene().analysis.in_window(tr.position_m[k])) r.push_back(tr.contact_force_N[k] - mean);
         return r;
       }();
       const std::vector<double> amp = amplitude_spectrum(raw_win);
@@ -222,7 +221,7 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
     e.label = "";
     const auto& x = m.statics().mesh().x_m;
     for (std::size_t k = 0; k < x.size(); ++k)
-      if (x[k] >= w0 && x[k] <= w1) {
+      if (m.scene().analysis.in_window(x[k])) {
         e.x.push_back(x[k]);
         e.y.push_back(1000.0 * m.statics().elasticity()[k]);
       }

@@ -29,7 +29,7 @@ ReportAnimation write_report_animation(const std::string& dir, const Model& m, c
     double most = -1e300;
     for (std::size_t k = 0; k < frames.size(); ++k) {
       const auto& p = frames[k].pantographs[0];
-      if (p.position_m >= line.window_start_m && p.position_m <= line.window_end_m && p.wire_uplift_m > most) {
+      if (m.scene().analysis.in_window(p.position_m) && p.wire_uplift_m > most) {
         most = p.wire_uplift_m;
         best = k;
       }
@@ -50,7 +50,7 @@ ReportAnimation write_report_animation(const std::string& dir, const Model& m, c
     }
     if (keys.size() == 1) keys.push_back({best, ""});  // no loss: said below, no frame
     for (double xs : line.support_x_m)
-      if (xs > line.window_start_m && xs < line.window_end_m) {
+      if (m.scene().analysis.in_window(xs)) {
         const double t = (xs - m.scene().run.start_m) / m.scene().run.speed_m_s();
         const auto k = static_cast<std::size_t>(std::clamp(std::lround(t * fps), 0L, static_cast<long>(frames.size()) - 1));
         std::snprintf(caption, sizeof caption, "%s passing the support at %.0f m, %.2f s",

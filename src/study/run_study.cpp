@@ -28,17 +28,7 @@
 namespace wirewave {
 
 namespace {
-std::string num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
-
-std::string case_name(int index) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "case_%04d", index);
-  return buf;
-}
+std::string num(double x) { return output_number(x); }
 
 // one case, in the worker: load, build, simulate, evaluate, and the case's own report
 CaseResult run_case(const Study& st, const StudyCase& c, const std::string& dir, bool case_report) {
@@ -52,7 +42,7 @@ CaseResult run_case(const Study& st, const StudyCase& c, const std::string& dir,
     const Recording rec = simulate(m, {}, steps_at_positions(m, wire_shape_positions(m)));
     const auto filtered = filtered_forces(m, rec);
     const Metrics mt = compute_metrics(m, rec, filtered);
-    if (case_report) write_report(dir + "/cases/" + case_name(c.index), m, rec, filtered, mt);
+    if (case_report) write_report(dir + "/" + case_folder(c.index), m, rec, filtered, mt);
     const auto checks = quality_checks(m, mt);
     for (const auto& p : mt.pantographs) {
       for (const auto& s : pantograph_statistics()) r.values.push_back(num(s.value(p)));

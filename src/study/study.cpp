@@ -624,4 +624,10 @@ MergedStudy read_shares(const std::vector<std::string>& dirs) {
   return m;
 }
 
+std::string case_folder(int index) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "cases/case_%04d", index);
+  return buf;
+}
+
 }  // namespace wirewave

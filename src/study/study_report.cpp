@@ -42,12 +42,6 @@ std::string fmt(double x, int digits = 4) {
   return o.str();
 }
 
-std::string case_dir(int index) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "cases/case_%04d", index);
-  return buf;
-}
-
 // the columns of one parameter and one statistic, and which rows show that parameter alone
 struct Columns {
   const std::vector<std::string>& header;
@@ -297,7 +291,7 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
       const bool pass = cell(r, q) == "pass";
       o << "<td class=\"" << (pass ? "ok\">pass" : "bad\">fail") << "</td>";
     }
-    const std::string report = case_dir(r.index) + "/index.html";
+    const std::string report = case_folder(r.index) + "/index.html";
     o << "<td>" << (fs::exists(dir + "/" + report) ? "<a href=\"" + report + "\">report</a>" : "") << "</td></tr>\n";
   }
   o << "</table><p>Data: <a href=\"results.csv\">results.csv</a>, <a href=\"study.toml\">study.toml</a>.</p>"

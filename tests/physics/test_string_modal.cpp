@@ -220,3 +220,21 @@ TEST_CASE("string_modal: pantographs solved in turn converge as the step shrinks
   CHECK(std::abs(c - b) < std::abs(b - a) + 1e-9);
   CHECK(std::abs(c - b) < 0.02 * c);
 }
+
+TEST_CASE("paper eq. (7): the modal amplitude is the moving-load steady state of a taut string, spread over l_F") {
+  // a constant force F moving at V on a string (S, m, length L): mode k, with omega_k = k pi c / L,
+  // answers q_k = 2 F / (m L) sin(k pi V t / L) / (omega_k^2 - (k pi V / L)^2) in steady state, so
+  // its amplitude is 2 F L / (m (k pi)^2 (S/m - V^2)); spread over l_F the load's share of mode k
+  // is sin(x) / x with x = k pi l_F / 2L. Eq. (6) multiplies A_k by sin(x): A_k sin(x) must be
+  // that amplitude times sin(x) / x (round-off only: 1e-12 relative).
+  const double F = 120.0, Fr = 15.0, L = 600.0, lF = 0.4, S = 20000.0, m = 1.35, V = 250 / 3.6;
+  for (int k : {1, 7, 50, 299}) {
+    const double x = k * M_PI * lF / (2 * L);
+    const double steady = 2 * F * L / (m * std::pow(k * M_PI, 2) * (S / m - V * V));
+    CHECK(paper_modal_amplitude(k, F, 0.0, L, lF, S, m, V) * std::sin(x) ==
+          Approx(steady * std::sin(x) / x).epsilon(1e-12));
+    // (11), (12): the reflected force adds to F linearly
+    CHECK(paper_modal_amplitude(k, F, Fr, L, lF, S, m, V) ==
+          Approx(paper_modal_amplitude(k, F + Fr, 0.0, L, lF, S, m, V)).epsilon(1e-14));
+  }
+}

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
     const SceneDesc scene = load_scene(argv[1], overrides);
     const Model model = build_model(scene);
     const Recording rec = simulate(model);
-    const Metrics metrics = compute_metrics(model, rec, filtered_forces(model, rec));
+    const Metrics metrics = evaluate(model, rec).metrics;
     std::printf("%s: %s model, %.0f km/h, %.2f s simulated in %.2f s\n", scene.name.c_str(), scene.run.model.c_str(),
                 scene.run.speed_kmh, model.duration_s(), rec.wall_time_s);
     for (const auto& p : metrics.pantographs)

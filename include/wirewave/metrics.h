@@ -49,4 +49,15 @@ std::vector<std::vector<double>> filtered_forces(const Model& model, const Recor
 /// Window statistics of every pantograph, from the recording and its filtered forces.
 Metrics compute_metrics(const Model& model, const Recording& rec, const std::vector<std::vector<double>>& filtered);
 
+/// A run evaluated: its filtered contact forces and their statistics, passed around as one value.
+struct Evaluation {
+  std::vector<std::vector<double>> filtered;  ///< per pantograph, per sample: the low-passed force [N]
+  Metrics metrics;
+};
+
+/// Filter and evaluate a run.
+Evaluation evaluate(const Model& model, const Recording& rec);
+/// Evaluate a run whose filtered forces are given (read back from series.csv).
+Evaluation evaluate(const Model& model, const Recording& rec, std::vector<std::vector<double>> filtered);
+
 }  // namespace wirewave

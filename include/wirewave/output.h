@@ -50,8 +50,7 @@ std::string run_toml(const Model& model, const Recording& rec);
 /// droppers.csv for the fe model; supports.csv, wire_shapes.csv and run.toml for `--from`; with
 /// `frames` also frames.bin) into an existing folder.
 void write_simulation_files(const std::string& dir, const Model& model, const Recording& rec,
-                            const std::vector<std::vector<double>>& filtered, const Metrics& metrics,
-                            bool frames = false);
+                            const Evaluation& eval, bool frames = false);
 
 /// A simulate folder read back: the Recording and the filtered forces it was written from
 /// (to the precision of its CSV files; the wire snapshots from frames.bin when it is there).

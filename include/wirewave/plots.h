@@ -12,8 +12,7 @@ namespace wirewave {
 /// filtered force with the window marked, histogram with Fm and Fm +/- 3 sd of `metrics`,
 /// spectrum, support uplift, the wire's shape at the recorded instants, the EN 50318 range
 /// chart for a validation case, the static elasticity along the window).
-std::vector<NamedFigure> standard_figures(const Model& model, const Recording& rec,
-                                          const std::vector<std::vector<double>>& filtered, const Metrics& metrics);
+std::vector<NamedFigure> standard_figures(const Model& model, const Recording& rec, const Evaluation& eval);
 
 /// One run's low-passed forces, labelled, for a figure that overlays several runs.
 struct LabelledForces {

@@ -39,8 +39,7 @@ struct ComparedModel {
   std::string model;  ///< run.model
   std::string error;  ///< why the run failed or was refused ("" when it ran)
   Recording rec;      ///< its pantograph traces and wall time (no wire snapshots)
-  std::vector<std::vector<double>> filtered;
-  Metrics metrics;
+  Evaluation eval;    ///< its filtered forces and statistics
   double simulated_s = 0;  ///< simulated duration [s]
   long dofs = 0;           ///< unknowns
 };
@@ -71,8 +70,7 @@ using AnimationMaker = std::function<ReportAnimation(const std::string& dir)>;
 /// `compared` not empty it holds a model comparison section (table and overlaid forces); with
 /// `animation` it embeds the video, its GIF fallback and the key frames. `inputs` are the run's
 /// input files and folders, which the report folder may not contain (output_folder.h).
-ReportTiming write_report(const std::string& dir, const Model& model, const Recording& rec,
-                          const std::vector<std::vector<double>>& filtered, const Metrics& metrics,
+ReportTiming write_report(const std::string& dir, const Model& model, const Recording& rec, const Evaluation& eval,
                           const std::vector<ComparedModel>& compared = {}, const AnimationMaker& animation = {},
                           const std::vector<std::string>& inputs = {});
 

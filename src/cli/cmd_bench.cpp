@@ -92,8 +92,7 @@ int bench(const BenchArgs& args) {
     // the whole dynamic run from the built model
     t0 = std::chrono::steady_clock::now();
     const Recording rec = simulate(m);
-    const auto filtered = filtered_forces(m, rec);
-    compute_metrics(m, rec, filtered);
+    evaluate(m, rec);
     t_run.push_back(seconds_since(t0));
   }
   std::sort(t_static.begin(), t_static.end());

@@ -19,7 +19,7 @@ int plot(const PlotArgs& args) {
   const std::vector<std::string> inputs = {scene_path_of(args)};
   check_output_dir(args.out_dir, inputs);  // refused before the run, not after it
   const CompletedRun run = run_scene(args, "simulate");
-  const auto figures = standard_figures(run.model, run.rec, run.filtered, compute_metrics(run.model, run.rec, run.filtered));
+  const auto figures = standard_figures(run.model, run.rec, run.eval);
   write_dir_atomically(args.out_dir, [&](const std::string& dir) {
     for (const auto& nf : figures) {
       write_figure_png(nf.figure, dir + "/" + nf.name + ".png");

@@ -24,7 +24,7 @@ struct ReportArgs : SceneArgs {
 // the scene with every model: the report's own run where the model is the scene's, a fresh
 // run with run.model replaced otherwise; a model that refuses the scene or fails is recorded.
 // Each keeps its traces only (the figures overlay them), not the wire snapshots.
-std::vector<ComparedModel> compare_models(const ReportArgs& args, const CompletedRun& own, const Metrics& own_metrics) {
+std::vector<ComparedModel> compare_models(const ReportArgs& args, const CompletedRun& own) {
   std::vector<ComparedModel> out;
   for (const char* model : {"stiffness", "string_modal", "fe"}) {
     ComparedModel c;
@@ -39,8 +39,7 @@ std::vector<ComparedModel> compare_models(const ReportArgs& args, const Complete
       const CompletedRun& run = fresh ? *fresh : own;
       c.rec.pantographs = run.rec.pantographs;
       c.rec.wall_time_s = run.rec.wall_time_s;
-      c.filtered = run.filtered;
-      c.metrics = &run == &own ? own_metrics : compute_metrics(run.model, run.rec, run.filtered);
+      c.eval = run.eval;
       c.simulated_s = run.model.duration_s();
       c.dofs = run.model.dofs();
     } catch (const SceneError& e) {
@@ -70,11 +69,10 @@ int report(const ReportArgs& args) {
       args.from_dir.empty() ? run_scene(args, "simulate", !args.no_animation) : reuse_run(args, args.from_dir);
   // from a simulate folder, the animation needs its frames (simulate --frames)
   const bool animate = !args.no_animation && has_frame_fields(run.model, run.rec, run.scene.render.fps);
-  const Metrics mt = compute_metrics(run.model, run.rec, run.filtered);
-  const auto compared = args.compare_models ? compare_models(args, run, mt) : std::vector<ComparedModel>{};
+  const auto compared = args.compare_models ? compare_models(args, run) : std::vector<ComparedModel>{};
   AnimationMaker animation;
   if (animate) animation = [&](const std::string& d) { return write_report_animation(d, run.model, run.rec); };
-  const ReportTiming t = write_report(dir, run.model, run.rec, run.filtered, mt, compared, animation, inputs);
+  const ReportTiming t = write_report(dir, run.model, run.rec, run.eval, compared, animation, inputs);
   if (!args.quiet)
     std::printf("wrote %s/index.html (simulation %.2f s%s, figures %.2f s, animation %.2f s, writing %.2f s)\n",
                 dir.c_str(), run.rec.wall_time_s, args.from_dir.empty() ? "" : ", reused", t.plots_s, t.animation_s,

@@ -23,10 +23,9 @@ int simulate_cmd(const SimulateArgs& args) {
   const SceneDesc& scene = run.scene;
   const Model& m = run.model;
   const Recording& rec = run.rec;
-  const auto& filtered = run.filtered;
-  const Metrics mt = compute_metrics(m, rec, filtered);
+  const Metrics& mt = run.eval.metrics;
   write_dir_atomically(
-      args.out_dir, [&](const std::string& dir) { write_simulation_files(dir, m, rec, filtered, mt, args.frames); },
+      args.out_dir, [&](const std::string& dir) { write_simulation_files(dir, m, rec, run.eval, args.frames); },
       inputs);
   if (args.quiet) return 0;
   std::printf("%s: %s model, %.1f km/h, %.2f s simulated in %.3f s (real-time factor %.0f)\n", scene.name.c_str(),

@@ -35,7 +35,7 @@ int validate(const ValidateArgs& args) {
     const SceneDesc& scene = run.scene;
     const Model& m = run.model;
     const Recording& rec = run.rec;
-    const Metrics mt = compute_metrics(m, rec, run.filtered);
+    const Metrics& mt = run.eval.metrics;
     const auto checked = check_case(c, mt.pantographs.at(0));
     if (!args.quiet) {
       std::printf("%s (fe, element %.3g m, step %.3g s, %d unknowns, %.2f s wall, real-time factor %.1f)\n",

@@ -86,7 +86,7 @@ CompletedRun run_scene(const SceneArgs& args, const std::string& label, bool fra
     Progress bar(args.quiet, label);  // ends its line before anything else is printed
     r.rec = simulate(r.model, [&](double f) { bar(f); }, steps);
   }
-  r.filtered = filtered_forces(r.model, r.rec);
+  r.eval = evaluate(r.model, r.rec);
   return r;
 }
 
@@ -96,7 +96,7 @@ CompletedRun reuse_run(const SceneArgs& args, const std::string& dir) {
   CompletedRun r{std::move(scene), std::move(model), {}, {}};
   SimulationFiles files = read_simulation_files(dir, r.model);
   r.rec = std::move(files.rec);
-  r.filtered = std::move(files.filtered);
+  r.eval = evaluate(r.model, r.rec, std::move(files.filtered));
   return r;
 }
 

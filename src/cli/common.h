@@ -41,7 +41,7 @@ struct CompletedRun {
   SceneDesc scene;
   Model model;
   Recording rec;
-  std::vector<std::vector<double>> filtered;
+  Evaluation eval;  ///< filtered forces and statistics
 };
 
 /// Load, build and simulate a scene with a progress bar labelled `label` (ended before return),

@@ -242,11 +242,11 @@ std::string run_toml(const Model& m, const Recording& rec) {
   return o.str();
 }
 
-void write_simulation_files(const std::string& dir, const Model& m, const Recording& rec,
-                            const std::vector<std::vector<double>>& filtered, const Metrics& mt, bool frames) {
-  write_text_file(dir + "/series.csv", series_csv(rec, filtered));
+void write_simulation_files(const std::string& dir, const Model& m, const Recording& rec, const Evaluation& eval,
+                            bool frames) {
+  write_text_file(dir + "/series.csv", series_csv(rec, eval.filtered));
   if (frames) write_text_file(dir + "/frames.bin", frames_bin(rec));
-  write_text_file(dir + "/metrics.json", metrics_json(m, rec, mt));
+  write_text_file(dir + "/metrics.json", metrics_json(m, rec, eval.metrics));
   write_text_file(dir + "/elasticity.csv", elasticity_csv(m));
   if (m.line().form_found) write_text_file(dir + "/droppers.csv", droppers_csv(m));
   write_text_file(dir + "/supports.csv", supports_csv(rec));

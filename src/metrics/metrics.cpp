@@ -84,4 +84,13 @@ Metrics compute_metrics(const Model& m, const Recording& rec, const std::vector<
   return out;
 }
 
+Evaluation evaluate(const Model& m, const Recording& rec) { return evaluate(m, rec, filtered_forces(m, rec)); }
+
+Evaluation evaluate(const Model& m, const Recording& rec, std::vector<std::vector<double>> filtered) {
+  Evaluation e;
+  e.filtered = std::move(filtered);
+  e.metrics = compute_metrics(m, rec, e.filtered);
+  return e;
+}
+
 }  // namespace wirewave

@@ -33,8 +33,9 @@ std::vector<NamedFigure> overlaid_force_figures(const Model& m, const std::vecto
 }
 
 
-std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec,
-                                          const std::vector<std::vector<double>>& filtered, const Metrics& mt) {
+std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec, const Evaluation& eval) {
+  const std::vector<std::vector<double>>& filtered = eval.filtered;
+  const Metrics& mt = eval.metrics;
   std::vector<NamedFigure> out;
   const double w0 = m.scene().analysis.window_start_m, w1 = m.scene().analysis.window_end_m;
   // the end spans run into the anchors, whose spikes would set the scale: lines of four spans

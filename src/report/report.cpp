@@ -115,16 +115,16 @@ std::string animation_html(const ReportAnimation& a) {
 }
 }  // namespace
 
-ReportTiming write_report(const std::string& dir, const Model& m, const Recording& rec,
-                          const std::vector<std::vector<double>>& filtered, const Metrics& mt,
+ReportTiming write_report(const std::string& dir, const Model& m, const Recording& rec, const Evaluation& eval,
                           const std::vector<ComparedModel>& compared, const AnimationMaker& animation,
                           const std::vector<std::string>& inputs) {
   ReportTiming timing;
+  const Metrics& mt = eval.metrics;
   const auto t0 = std::chrono::steady_clock::now();
-  const auto figures = standard_figures(m, rec, filtered, mt);
+  const auto figures = standard_figures(m, rec, eval);
   std::vector<LabelledForces> runs;
   for (const auto& c : compared)
-    if (c.error.empty()) runs.push_back({c.model, &c.rec, &c.filtered});
+    if (c.error.empty()) runs.push_back({c.model, &c.rec, &c.eval.filtered});
   const auto comparison = compared.empty() ? std::vector<NamedFigure>{} : overlaid_force_figures(m, runs);
   const SceneDesc& s = m.scene();
   const auto checks = quality_checks(m, mt);
@@ -194,7 +194,7 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
           << html_escape(c.error) << "</td></tr>\n";
         continue;
       }
-      for (const auto& p : c.metrics.pantographs)
+      for (const auto& p : c.eval.metrics.pantographs)
         o << "<tr><td>" << html_escape(c.model) << (c.model == s.run.model ? " (this report)" : "") << "</td><td>"
           << html_escape(p.name) << "</td><td class=\"n\">" << num(p.mean_force_N) << "</td><td class=\"n\">"
           << num(p.std_force_N) << "</td><td class=\"n\">" << num(p.max_force_N) << "</td><td class=\"n\">"
@@ -283,7 +283,7 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
     }
     write_text_file(d + "/index.html", page_head + anim + o.str());
     for (const auto& [name, bytes] : files) write_text_file(d + "/" + name, bytes);
-    write_simulation_files(d, m, rec, filtered, mt);
+    write_simulation_files(d, m, rec, eval);
   }, inputs);
   const auto t2 = std::chrono::steady_clock::now();
   timing.plots_s = std::chrono::duration<double>(t1 - t0).count();

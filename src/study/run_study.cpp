@@ -40,9 +40,9 @@ CaseResult run_case(const Study& st, const StudyCase& c, const std::string& dir,
     const SceneDesc scene = load_scene(st.scene_path, ov);
     const Model m = build_model(scene);
     const Recording rec = simulate(m, {}, steps_at_positions(m, wire_shape_positions(m)));
-    const auto filtered = filtered_forces(m, rec);
-    const Metrics mt = compute_metrics(m, rec, filtered);
-    if (case_report) write_report(dir + "/" + case_folder(c.index), m, rec, filtered, mt);
+    const Evaluation eval = evaluate(m, rec);
+    const Metrics& mt = eval.metrics;
+    if (case_report) write_report(dir + "/" + case_folder(c.index), m, rec, eval);
     const auto checks = quality_checks(m, mt);
     for (const auto& p : mt.pantographs) {
       for (const auto& s : pantograph_statistics()) r.values.push_back(num(s.value(p)));

@@ -225,8 +225,11 @@ target_compile_definitions(wirewave_tests PRIVATE
   WIREWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   WIREWAVE_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
 add_dependencies(wirewave_tests wirewave)
+# two tiers: `ctest -L fast` for the edit-compile-test loop (under a minute), `-L slow` for the
+# browser, every shipped scene, sweeps, the fuzzer, videos (Catch2 tag [slow]); plain ctest runs both
 include(Catch)
-catch_discover_tests(wirewave_tests)
+catch_discover_tests(wirewave_tests TEST_SPEC "~[slow]" PROPERTIES LABELS fast)
+catch_discover_tests(wirewave_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow)
 
 # the examples: small programs on the public headers only, built here and run as tests (CI also
 # builds them alone against an installed package)

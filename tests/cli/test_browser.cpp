@@ -27,7 +27,7 @@ std::string chromium_command(const std::string& exe, const std::string& home, co
 }
 }  // namespace
 
-TEST_CASE("browser: Chromium shows the whole report, not blank, with the metrics table in its DOM") {
+TEST_CASE("browser: Chromium shows the whole report, not blank, with the metrics table in its DOM", "[slow]") {
   const std::string exe = find_chromium();
   if (exe.empty()) {
     if (std::getenv("CI")) FAIL("Chromium is missing but CI must run this test (.ci/run installs Debian's chromium)");

@@ -49,12 +49,14 @@ std::vector<double> json_numbers(const std::string& text, const std::string& key
   return out;
 }
 
-// the regression record: each shipped scene's statistics per pantograph, blessed on purpose
-const char* kRegressionKeys[] = {"mean_force_N", "std_force_N", "max_force_N", "min_force_N", "max_support_uplift_m"};
+// the regression record: each shipped scene's statistics per pantograph, blessed on purpose by
+// scripts/bless_regression.py (the suite only reads it; never writes into the source tree)
+const char* kRegressionKeys[] = {"mean_force_N",         "std_force_N",      "max_force_N",
+                                 "min_force_N",          "max_support_uplift_m", "stat_max_force_N",
+                                 "stat_min_force_N",     "contact_loss_percent"};
 std::string regression_path() { return std::string(WIREWAVE_SOURCE_DIR) + "/tests/regression/expected_metrics.csv"; }
 
-TEST_CASE("cli: every shipped scene simulates, writes the contract's files and keeps its blessed statistics") {
-  std::string blessed = "scene,pantograph,mean_force_N,std_force_N,max_force_N,min_force_N,max_support_uplift_m\n";
+TEST_CASE("cli: every shipped scene simulates, writes the contract's files and keeps its blessed statistics", "[slow]") {
   const auto expected = lines(wwtest::read_file(regression_path()));
   for (const char* name :
        {"en50318_2002_250", "en50318_2002_300", "china_simple_dsa380", "stitched_350", "paper_simple_single_250",
@@ -92,16 +94,10 @@ TEST_CASE("cli: every shipped scene simulates, writes the contract's files and k
     // regression: the statistics as blessed (0.5 % or 0.05 units: far above the last-digit
     // differences of another CPU's instruction set, far below any change of physics)
     for (int i = 0; i < n_pan; ++i) {
-      std::ostringstream row;
-      row.precision(10);
-      row << name << "," << i;
-      for (const char* key : kRegressionKeys) row << "," << json_numbers(metrics, key).at(static_cast<std::size_t>(i));
-      blessed += row.str() + "\n";
       const std::string prefix = std::string(name) + "," + std::to_string(i) + ",";
       auto it =
           std::find_if(expected.begin(), expected.end(), [&](const std::string& l) { return l.rfind(prefix, 0) == 0; });
-      if (std::getenv("WIREWAVE_BLESS")) continue;
-      INFO("no blessed statistics for " << prefix << " (run the suite once with WIREWAVE_BLESS=1, and say why)");
+      INFO("no blessed statistics for " << prefix << " (run scripts/bless_regression.py, and say why)");
       REQUIRE(it != expected.end());
       std::stringstream fields(it->substr(prefix.size()));
       for (const char* key : kRegressionKeys) {
@@ -113,10 +109,6 @@ TEST_CASE("cli: every shipped scene simulates, writes the contract's files and k
               std::max(0.005 * std::abs(want), std::string(key).find("uplift") == std::string::npos ? 0.05 : 5e-5));
       }
     }
-  }
-  if (std::getenv("WIREWAVE_BLESS")) {
-    std::ofstream(regression_path()) << blessed;
-    WARN("blessed " << regression_path() << ": commit it with a note of why the statistics changed");
   }
 }
 
@@ -188,7 +180,7 @@ TEST_CASE("cli: bad input exits 2 with one located line per problem and leaves o
   CHECK(lines(many.err).size() == 4);
 }
 
-TEST_CASE("cli: a successful run replaces its earlier output folder as a whole") {
+TEST_CASE("cli: a successful run replaces its earlier output folder as a whole", "[slow]") {
   const std::string dir = wwtest::temp_dir("replace");
   const std::string scene = wwtest::scene_path("en50318_2002_250.toml");
   REQUIRE(run_cli("simulate '" + scene + "' -o '" + dir + "/out' --frames --quiet").code == 0);
@@ -200,7 +192,7 @@ TEST_CASE("cli: a successful run replaces its earlier output folder as a whole")
   CHECK(fs::exists(dir + "/out/metrics.json"));
 }
 
-TEST_CASE("cli: bench and scene-reference run") {
+TEST_CASE("cli: bench and scene-reference run", "[slow]") {
   auto b = run_cli("bench -n 1");
   CHECK(b.code == 0);
   CHECK(b.out.find("real-time factor") != std::string::npos);
@@ -209,7 +201,7 @@ TEST_CASE("cli: bench and scene-reference run") {
   CHECK(s.out == wwtest::read_file(std::string(WIREWAVE_SOURCE_DIR) + "/docs/scene-reference.md"));
 }
 
-TEST_CASE("cli: a progress bar on a terminal once a run takes over a second, none with --quiet") {
+TEST_CASE("cli: a progress bar on a terminal once a run takes over a second, none with --quiet", "[slow]") {
   // `script` (util-linux) gives the command a terminal
   if (std::system("command -v script >/dev/null 2>&1") != 0) {
     WARN("skipped: no `script` command to provide a terminal");
@@ -327,7 +319,7 @@ TEST_CASE("cli: report --compare-models runs every model and records the one tha
   CHECK(fs::exists(dir + "/out/compare_p0_force.svg"));
 }
 
-TEST_CASE("cli: report embeds the animation: video with poster, GIF fallback, key frames") {
+TEST_CASE("cli: report embeds the animation: video with poster, GIF fallback, key frames", "[slow]") {
   const std::string dir = wwtest::temp_dir("report_animation");
   auto r = run_cli("report '" + wwtest::scene_path("en50318_2002_250.toml") +
                    "' --set 'run.model=\"stiffness\"' --set render.width_px=320 --set render.height_px=180 "

@@ -165,7 +165,7 @@ std::string folder_state(const std::string& dir) {
 }
 }  // namespace
 
-TEST_CASE("fuzz: mutated scenes and studies end cleanly, exit 0 or 2, every problem located", "[fuzz]") {
+TEST_CASE("fuzz: mutated scenes and studies end cleanly, exit 0 or 2, every problem located", "[fuzz][slow]") {
   const char* exe_env = std::getenv("WIREWAVE_FUZZ_EXE");
   const std::string exe = exe_env && *exe_env ? exe_env : WIREWAVE_EXE;
   const char* count_env = std::getenv("WIREWAVE_FUZZ_MUTANTS");

@@ -218,7 +218,7 @@ TEST_CASE("output folder: six concurrent writers to one folder end in one whole 
   }
 }
 
-TEST_CASE("output folder: SIGTERM during simulate and render --format mp4 leaves the previous output", "[output][signal]") {
+TEST_CASE("output folder: SIGTERM during simulate and render --format mp4 leaves the previous output", "[output][signal][slow]") {
   const std::string p = make_project("out-signal");
   // a previous result, then a long run into the same folder, stopped mid-way
   REQUIRE(run_cli("simulate my.toml -o out " + std::string(kShort), p).code == 0);

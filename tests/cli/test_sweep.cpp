@@ -55,7 +55,7 @@ std::vector<std::string> csv_column(const std::string& text, const std::string& 
 }
 }  // namespace
 
-TEST_CASE("sweep: one job, two jobs and three merged shards give byte-identical results.csv") {
+TEST_CASE("sweep: one job, two jobs and three merged shards give byte-identical results.csv", "[slow]") {
   const std::string dir = wwtest::temp_dir("sweep_same");
   auto r1 = run_cli("sweep " + en_scene() + " " + kGrid + " -j 1 -o '" + dir + "/j1' --quiet");
   REQUIRE(r1.code == 0);
@@ -144,7 +144,7 @@ TEST_CASE("sweep: raising the static force raises the mean contact force by as m
   for (std::size_t i = 2; i < fm.size(); ++i) CHECK(std::stod(fm[i]) - std::stod(fm[i - 1]) == Approx(first).epsilon(5e-3));
 }
 
-TEST_CASE("sweep: the Slurm array and GNU parallel example scripts produce the one-machine result") {
+TEST_CASE("sweep: the Slurm array and GNU parallel example scripts produce the one-machine result", "[slow]") {
   const std::string dir = wwtest::temp_dir("sweep_scripts");
   const std::string study = std::string(WIREWAVE_SOURCE_DIR) + "/tests/data/small.study.toml";
   REQUIRE(run_cli("sweep '" + study + "' --no-case-reports -o '" + dir + "/one' --quiet").code == 0);
@@ -283,7 +283,7 @@ const std::vector<std::string> kSlow = {"--set",
                                         "2"};
 }  // namespace
 
-TEST_CASE("sweep-merge: a study.toml edited or from another version is refused, located, nothing written", "[sweep]") {
+TEST_CASE("sweep-merge: a study.toml edited or from another version is refused, located, nothing written", "[sweep][slow]") {
   const std::string shares = make_shares("merge_toml");
   // untouched, the shares merge (so each refusal below is the edit's doing)
   REQUIRE(run_cli("sweep-merge '" + shares + "/s1' '" + shares + "/s2' -o '" + shares + "/ok' --quiet").code == 0);
@@ -459,7 +459,7 @@ TEST_CASE("sweep: a study that is not valid TOML is refused at its syntax error,
   CHECK_FALSE(fs::exists(dir + "/out"));
 }
 
-TEST_CASE("sweep: a study of too many cases is refused with its count, before any case is made", "[sweep]") {
+TEST_CASE("sweep: a study of too many cases is refused with its count, before any case is made", "[sweep][slow]") {
   const std::string dir = wwtest::temp_dir("sweep_cap");
   // 16 parameters of 16 values: 2^64 cases, which wrapped to 0 and "succeeded" with no rows
   std::string grid;

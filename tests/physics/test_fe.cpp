@@ -187,7 +187,7 @@ TEST_CASE("fe: pushed-up droppers go slack and never carry compression; contact 
   CHECK(regained > 0);
 }
 
-TEST_CASE("fe: EN 50318:2002 reference case, every statistic inside its range at 250 and 300 km/h") {
+TEST_CASE("fe: EN 50318:2002 reference case, every statistic inside its range at 250 and 300 km/h", "[slow]") {
   // acceptance ranges [P] (reference/data.md section 1)
   struct Range {
     double lo, hi;

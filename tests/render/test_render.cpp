@@ -248,7 +248,7 @@ TEST_CASE("render: --from draws a simulate --frames folder and refuses one witho
   CHECK(r.err.find("frames.bin: error: --from: the folder keeps no wire field at 10 fps") != std::string::npos);
 }
 
-TEST_CASE("render: every model animates: fe and string_modal with their dropper forces, stiffness on its static line") {
+TEST_CASE("render: every model animates: fe and string_modal with their dropper forces, stiffness on its static line", "[slow]") {
   const std::string dir = wwtest::temp_dir("render_models");
   for (const char* model : {"stiffness", "string_modal", "fe"}) {
     INFO(model);

@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
     const Model model = build_model(scene);
     const Recording rec = simulate(model);
     const Metrics metrics = evaluate(model, rec).metrics;
-    std::printf("%s: %s model, %.0f km/h, %.2f s simulated in %.2f s\n", scene.name.c_str(), scene.run.model.c_str(),
+    std::printf("%s: %s model, %.0f km/h, %.2f s simulated in %.2f s\n", scene.name.c_str(), name_of(scene.run.model),
                 scene.run.speed_kmh, model.duration_s(), rec.wall_time_s);
     for (const auto& p : metrics.pantographs)
       std::printf("  %-10s Fm %.1f N  sd %.1f N  max %.1f N  min %.1f N  contact loss %.2f %%\n", p.name.c_str(),

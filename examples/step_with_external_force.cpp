@@ -25,7 +25,7 @@ int main() {
   pantograph.stiffnesses_N_m = {4200.0, 50.0};
   pantograph.dampings_Ns_m = {10.0, 90.0};
   scene.pantographs.push_back(pantograph);
-  scene.run.model = "fe";
+  scene.run.model = ModelKind::Fe;
   scene.run.speed_kmh = 200.0;
 
   // the loader's checks and defaults (a problem would be thrown as SceneError), then the model

@@ -5,15 +5,11 @@
 #include <vector>
 
 #include "wirewave/pantograph.h"
+#include "wirewave/scene.h"
 
 namespace wirewave {
 
-/// The two schemes: the paper's eq. (13), and Newmark's average-acceleration rule.
-enum class IntegratorKind { CentralDifference, Newmark };
-
-/// "central_difference" | "newmark" -> kind (throws std::invalid_argument otherwise).
-IntegratorKind integrator_from_name(const std::string& name);
-/// kind -> "central_difference" | "newmark".
+/// kind -> "central_difference" | "newmark" (name_of, as a string).
 std::string integrator_name(IntegratorKind kind);
 
 /// What the catenary says about the contact point at one instant (the coupling seam).

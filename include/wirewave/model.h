@@ -106,6 +106,19 @@ inline constexpr double kStringDefaultStep_s = 5.0e-4;
 /// Default time step of the fe model [s].
 inline constexpr double kFeDefaultStep_s = 5.0e-4;
 
+/// The time step a model takes when run.time_step_s is not given [s].
+inline double default_time_step_s(ModelKind model) {
+  switch (model) {
+    case ModelKind::Fe:
+      return kFeDefaultStep_s;
+    case ModelKind::StringModal:
+      return kStringDefaultStep_s;
+    case ModelKind::Stiffness:
+      break;
+  }
+  return kStiffnessDefaultStep_s;
+}
+
 /// Build and check a Model (throws SceneError for a run beyond `budget` or that cannot be
 /// meaningful, checked before anything is built, and for a step that is unstable or too coarse).
 Model build_model(const SceneDesc& scene, const RunBudget& budget = {});

@@ -1,12 +1,29 @@
 #pragma once
 // SceneDesc: the parsed, validated scene in SI units, with the source location of every key.
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "wirewave/error.h"
 
 namespace wirewave {
+
+/// catenary.kind: a messenger with droppers, the same with stitch wires at the supports, or a
+/// contact wire alone.
+enum class CatenaryKind { Simple, Stitched, SingleWire };
+/// pantograph[].kind: the paper's lumped-mass chain, or its constant lifting force.
+enum class PantographKind { Lumped, ConstantForce };
+/// run.model: the catenary model.
+enum class ModelKind { Stiffness, StringModal, Fe };
+/// run.integrator: the paper's eq. (13), or Newmark's average-acceleration rule.
+enum class IntegratorKind { CentralDifference, Newmark };
+
+/// The scene-file name of a kind ("simple", "constant_force", "string_modal", "newmark", ...).
+const char* name_of(CatenaryKind kind);
+const char* name_of(PantographKind kind);
+const char* name_of(ModelKind kind);
+const char* name_of(IntegratorKind kind);
 
 /// One wire (contact, messenger or stitch) as a tensioned beam.
 struct WireDesc {
@@ -35,7 +52,7 @@ struct SupportDesc {
 
 /// The overhead line.
 struct CatenaryDesc {
-  std::string kind = "simple";  ///< "simple" | "stitched" | "single_wire"
+  CatenaryKind kind = CatenaryKind::Simple;
   int span_count = 10;
   double span_length_m = 60.0;
   double encumbrance_m = 1.2;  ///< messenger height above the contact wire at supports [m]
@@ -55,7 +72,7 @@ struct CatenaryDesc {
 /// One pantograph; the first in a scene is the leading one.
 struct PantographDesc {
   std::string name;
-  std::string kind = "lumped";          ///< "lumped" | "constant_force"
+  PantographKind kind = PantographKind::Lumped;
   double offset_m = 0.0;                ///< distance behind the leading pantograph [m]
   double static_force_N = 120.0;        ///< F0 on the lowest mass (constant_force: the force) [N]
   double head_width_m = 0.0;            ///< string_modal: contact force spread (the paper's l_F) [m]
@@ -67,8 +84,8 @@ struct PantographDesc {
 
 /// How to run.
 struct RunDesc {
-  std::string model = "stiffness";  ///< "stiffness" | "string_modal" | "fe"
-  std::string integrator;           ///< "central_difference" | "newmark"; empty: model default
+  ModelKind model = ModelKind::Stiffness;
+  std::optional<IntegratorKind> integrator;  ///< none: the model's default
   double speed_kmh = 250.0;
   double start_m = 0.0;            ///< leading-pantograph position at t = 0 [m]
   double end_m = 0.0;              ///< leading-pantograph position at the end [m]

@@ -11,6 +11,14 @@
 
 namespace wirewave {
 
+/// A study's design: every combination of the values, or one parameter at a time around the base.
+enum class StudyDesign { Grid, OneAtATime };
+/// "grid" | "one_at_a_time".
+const char* name_of(StudyDesign design);
+/// The design a name gives, or false.
+bool design_from_name(const std::string& name, StudyDesign& out);
+
+
 /// One varied scene key and its values (TOML value texts).
 struct StudyParameter {
   std::string key;
@@ -28,7 +36,7 @@ struct Study {
   double largest_case_cost_s = 0;  ///< check_study: the largest estimated run time (run_cost.h) of the
                                    ///< base case and of each varied value alone [s]
   std::vector<std::string> sets;   ///< overrides of the base scene, KEY=VALUE
-  std::string design = "grid";     ///< "grid" | "one_at_a_time"
+  StudyDesign design = StudyDesign::Grid;
   std::vector<StudyParameter> parameters;
   int pantographs = 1;  ///< of the base scene (check_study fills it)
 };

@@ -108,7 +108,7 @@ int bench(const BenchArgs& args) {
   std::printf("model build              median %.4f s (min %.4f, max %.4f)\n", med_build, t_build.front(),
               t_build.back());
   std::printf("dynamic run (%s)  %.3f s simulated, %ld steps, dt %.1e s: median %.4f s, real-time factor %.0f\n",
-              scene.run.model.c_str(), m.duration_s(), m.steps(), m.time_step_s(), med_run, rtf_best);
+              name_of(scene.run.model), m.duration_s(), m.steps(), m.time_step_s(), med_run, rtf_best);
   // the floor: touching each unknown once per step (one read-modify-write pass over a vector)
   const int n = m.dofs();
   std::vector<double> a(static_cast<std::size_t>(n), 1.0), b(static_cast<std::size_t>(n), 0.5);

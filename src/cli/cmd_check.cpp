@@ -17,7 +17,7 @@ int check(const SceneArgs& args) {
   const WaveFacts& w = m.waves();
   const ElasticityStats e = elasticity_stats(m.statics(), scene.analysis.window_start_m, scene.analysis.window_end_m);
   std::printf("scene            %s (%s)\n", scene.name.c_str(), scene.source_path.c_str());
-  std::printf("catenary         %s, %d x %.2f m spans\n", scene.catenary.kind.c_str(), scene.catenary.span_count,
+  std::printf("catenary         %s, %d x %.2f m spans\n", name_of(scene.catenary.kind), scene.catenary.span_count,
               scene.catenary.span_length_m);
   std::printf("wave speed       contact wire %.1f m/s (%.0f km/h)", w.contact_wave_speed_m_s,
               w.contact_wave_speed_m_s * 3.6);
@@ -30,7 +30,7 @@ int check(const SceneArgs& args) {
   std::printf("reflection r     %.3f  Z_m/(Z_c + Z_m), Z = sqrt(T m)\n", w.reflection_coefficient);
   std::printf("amplification    %.3f  r / Doppler factor\n", w.amplification_coefficient);
   // the paper's reflected waves (eq. (8)-(10)) at the middle of the window
-  if (scene.catenary.kind != "single_wire") {
+  if (scene.catenary.kind != CatenaryKind::SingleWire) {
     const double xm =
         0.5 * (scene.analysis.window_start_m + scene.analysis.window_end_m) + 0.25 * scene.catenary.span_length_m;
     const double F = m.pantographs()[0].static_force_N;
@@ -43,7 +43,7 @@ int check(const SceneArgs& args) {
   }
   std::printf("elasticity       max %.3e m/N, min %.3e m/N, uniformity %.3f (window %.1f-%.1f m)\n", e.max_m_N,
               e.min_m_N, e.uniformity, scene.analysis.window_start_m, scene.analysis.window_end_m);
-  std::printf("model            %s, integrator %s\n", scene.run.model.c_str(), integrator_name(m.integrator()).c_str());
+  std::printf("model            %s, integrator %s\n", name_of(scene.run.model), integrator_name(m.integrator()).c_str());
   std::printf("time step        %.3e s (central-difference limit %.3e s), %ld steps, %.3f s simulated\n", m.time_step_s(),
               m.stability_limit_s(), m.steps(), m.duration_s());
   std::printf("estimate         up to %s of computing, %s of memory, %s of output (budget %s, %s, %s%s)\n",
@@ -55,7 +55,7 @@ int check(const SceneArgs& args) {
   int chain_dofs = 0;
   for (const auto& p : m.pantographs()) chain_dofs += p.n_masses;
   std::printf("unknowns         %d (%s %d, pantographs %d; static catenary %d on %zu stations)\n", m.dofs(),
-              scene.run.model == "string_modal" ? "string modes" : "catenary", m.dofs() - chain_dofs, chain_dofs,
+              scene.run.model == ModelKind::StringModal ? "string modes" : "catenary", m.dofs() - chain_dofs, chain_dofs,
               m.statics().dofs(), m.statics().mesh().x_m.size());
   for (const auto& p : m.pantographs()) {
     std::printf("pantograph       %s: %s, offset %.1f m, F0 %.1f N", p.name.c_str(),

@@ -31,7 +31,7 @@ std::vector<ComparedModel> compare_models(const ReportArgs& args, const Complete
     c.model = model;
     try {
       std::optional<CompletedRun> fresh;
-      if (own.scene.run.model != model) {
+      if (name_of(own.scene.run.model) != std::string(model)) {
         SceneArgs other = args;
         other.sets.push_back(std::string("run.model=\"") + model + "\"");
         fresh = run_scene(other, model);

@@ -29,7 +29,7 @@ int simulate_cmd(const SimulateArgs& args) {
       inputs);
   if (args.quiet) return 0;
   std::printf("%s: %s model, %.1f km/h, %.2f s simulated in %.3f s (real-time factor %.0f)\n", scene.name.c_str(),
-              scene.run.model.c_str(), scene.run.speed_kmh, m.duration_s(), rec.wall_time_s,
+              name_of(scene.run.model), scene.run.speed_kmh, m.duration_s(), rec.wall_time_s,
               m.duration_s() / std::max(rec.wall_time_s, 1e-9));
   std::printf("window %.1f-%.1f m, force low-passed at %.0f Hz\n", scene.analysis.window_start_m,
               scene.analysis.window_end_m, scene.analysis.lowpass_hz);

@@ -140,7 +140,7 @@ int sweep(const SweepArgs& a) {
   const std::vector<std::string> inputs = {a.input, st.scene_path};
   if (!a.check) check_output_dir(a.out_dir, inputs);  // refused before the cases run, not after them
   st.sets.insert(st.sets.end(), a.sets.begin(), a.sets.end());
-  if (a.one_at_a_time) st.design = "one_at_a_time";
+  if (a.one_at_a_time) st.design = StudyDesign::OneAtATime;
   for (const auto& v : a.vary) add_vary(st, v, max_cases);
   if (st.parameters.empty())
     throw scene_error(a.vary.empty() ? SourceLoc{a.input, 1, 1} : SourceLoc{"--vary", 0, 0}, "vary",

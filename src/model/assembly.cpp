@@ -35,7 +35,7 @@ struct ElementDofs {
 template <typename F>
 void for_each_element(const SceneDesc& s, const CatenaryTopology& t, bool contact, bool upper, F f) {
   const auto& c = s.catenary;
-  const bool wired = c.kind != "single_wire";
+  const bool wired = c.kind != CatenaryKind::SingleWire;
   const int n = static_cast<int>(t.mesh.x_m.size());
   for (int i = 0; i + 1 < n; ++i) {
     if (contact) f(i, ElementDofs{CW_W, CW_T, CW_W, CW_T}, c.contact_wire);
@@ -72,12 +72,12 @@ CatenaryTopology build_topology(const SceneDesc& s) {
   t.mesh = build_mesh(s);
   const auto& x = t.mesh.x_m;
   const int n = static_cast<int>(x.size());
-  const bool wired = c.kind != "single_wire";
+  const bool wired = c.kind != CatenaryKind::SingleWire;
   const double L = c.span_length_m, half = c.stitch_wire.length_m / 2;
   // which stitch wire (support index) a station belongs to, and whether the wire ends there
   t.stitch_of.assign(static_cast<std::size_t>(n), -1);
   t.stitch_end.assign(static_cast<std::size_t>(n), false);
-  if (c.kind == "stitched")
+  if (c.kind == CatenaryKind::Stitched)
     for (int i = 0; i < n; ++i) {
       const int j = static_cast<int>(std::lround(x[i] / L));
       if (j <= 0 || j >= c.span_count) continue;
@@ -115,7 +115,7 @@ void assemble_stiffness(const SceneDesc& s, const CatenaryTopology& t, const Sti
       const int st = t.mesh.support_station[j];
       if (c.supports.steady_arm_stiffness_N_m > 0)
         add_spring(t, sink, st, CW_W, -1, c.supports.steady_arm_stiffness_N_m);
-      if (c.kind != "single_wire") add_spring(t, sink, st, MW_W, -1, c.supports.messenger_support_stiffness_N_m);
+      if (c.kind != CatenaryKind::SingleWire) add_spring(t, sink, st, MW_W, -1, c.supports.messenger_support_stiffness_N_m);
     }
 }
 

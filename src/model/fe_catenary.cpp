@@ -132,7 +132,7 @@ void FeCatenary::find_form() {
   for (int i = 0; i < ns; ++i) contact_weight_ -= gravity[i][CW_W];
 
   // 1. contact wire alone, prescribed at droppers and interior supports
-  const bool wired = c.kind != "single_wire";
+  const bool wired = c.kind != CatenaryKind::SingleWire;
   StiffnessParts cw_only{true, false, false, false};
   Eigen::SparseMatrix<double> Kc = sparse_stiffness(cw_only);
   // the other wires' unknowns are not coupled here: pin them to keep the system regular

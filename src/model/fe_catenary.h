@@ -33,7 +33,7 @@ class FeCatenary {
   int dofs() const { return n_; }
   const Mesh& mesh() const { return topo_.mesh; }
   /// Unknowns per station block: 6 with stitch wires, else 4 (contact wire and messenger).
-  int block() const { return scene_.catenary.kind == "stitched" ? 6 : 4; }
+  int block() const { return scene_.catenary.kind == CatenaryKind::Stitched ? 6 : 4; }
   /// Whether (station, local dof) is a free unknown.
   bool active(int station, int local) const { return topo_.active[station][local]; }
   /// Mass and stiffness by station blocks (6 x 6, rows of absent or fixed unknowns are zero).

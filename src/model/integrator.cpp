@@ -8,15 +8,7 @@
 
 namespace wirewave {
 
-IntegratorKind integrator_from_name(const std::string& name) {
-  if (name == "central_difference") return IntegratorKind::CentralDifference;
-  if (name == "newmark") return IntegratorKind::Newmark;
-  throw std::invalid_argument("unknown integrator " + name);
-}
-
-std::string integrator_name(IntegratorKind kind) {
-  return kind == IntegratorKind::CentralDifference ? "central_difference" : "newmark";
-}
+std::string integrator_name(IntegratorKind kind) { return name_of(kind); }
 
 namespace {
 using Mat = Eigen::MatrixXd;

@@ -26,15 +26,6 @@ void CatenaryModel::solve_contacts(const Model&, State&, const std::vector<HeadP
   throw std::logic_error(std::string(name()) + ": solve_contacts() is for models that solve the contacts jointly");
 }
 
-namespace {
-// the model run.model names
-enum class ModelKind { Stiffness, StringModal, Fe };
-ModelKind model_kind(const SceneDesc& scene) {
-  if (scene.run.model == "fe") return ModelKind::Fe;
-  if (scene.run.model == "string_modal") return ModelKind::StringModal;
-  return ModelKind::Stiffness;
-}
-}  // namespace
 
 Model build_model(const SceneDesc& scene, const RunBudget& budget) {
   // one validated path: a scene from the loader, unchanged since
@@ -53,15 +44,12 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
   for (const auto& p : scene.pantographs) m.pantographs_.push_back(build_pantograph(p));
   m.statics_ = std::make_shared<const StaticCatenary>(scene);
   m.waves_ = wave_facts(scene);
-  const ModelKind kind = model_kind(scene);
+  const ModelKind kind = scene.run.model;
   const bool fe = kind == ModelKind::Fe, string = kind == ModelKind::StringModal;
-  m.integrator_ = !scene.run.integrator.empty() ? integrator_from_name(scene.run.integrator)
-                  : fe                          ? IntegratorKind::Newmark
-                                                : IntegratorKind::CentralDifference;
-  m.time_step_s_ = scene.run.time_step_s > 0 ? scene.run.time_step_s
-                   : fe                      ? kFeDefaultStep_s
-                   : string                  ? kStringDefaultStep_s
-                                             : kStiffnessDefaultStep_s;
+  m.integrator_ = scene.run.integrator ? *scene.run.integrator
+                  : fe                 ? IntegratorKind::Newmark
+                                       : IntegratorKind::CentralDifference;
+  m.time_step_s_ = scene.run.time_step_s > 0 ? scene.run.time_step_s : default_time_step_s(kind);
 
   // steady arms inside the evaluation window (for the support-uplift metric)
   const auto& mesh = m.statics_->mesh();
@@ -73,9 +61,17 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
   // the catenary model, and what it knows of the line
   std::vector<double> window_x;
   for (int st : m.window_supports_) window_x.push_back(mesh.x_m[static_cast<std::size_t>(st)]);
-  m.catenary_ = fe       ? make_fe_model(scene, m.time_step_s_, m.window_supports_)
-                : string ? make_string_modal_model(scene, m.statics_, m.time_step_s_, window_x)
-                         : make_stiffness_model(m.statics_, m.window_supports_);
+  switch (kind) {
+    case ModelKind::Fe:
+      m.catenary_ = make_fe_model(scene, m.time_step_s_, m.window_supports_);
+      break;
+    case ModelKind::StringModal:
+      m.catenary_ = make_string_modal_model(scene, m.statics_, m.time_step_s_, window_x);
+      break;
+    case ModelKind::Stiffness:
+      m.catenary_ = make_stiffness_model(m.statics_, m.window_supports_);
+      break;
+  }
   m.catenary_->line_facts(m.line_);
 
   // stiffest head spring any pantograph can meet: the contact spring alone (e -> 0 at anchors)
@@ -110,7 +106,7 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
   // contact into a step artefact (spurious "contact loss"), whatever the integrator's stability
   for (std::size_t i = 0; i < scene.pantographs.size(); ++i) {
     const auto& p = scene.pantographs[i];
-    if (p.kind == "constant_force" || p.masses_kg.empty()) continue;
+    if (p.kind == PantographKind::ConstantForce || p.masses_kg.empty()) continue;
     const double period_s = 2 * M_PI * std::sqrt(p.masses_kg[0] / scene.contact_stiffness_N_m);
     const double per_period = period_s / m.time_step_s_;
     const std::string what = "the head of " + p.name + " (m1 = " + fmt(p.masses_kg[0]) + " kg) on the contact spring (" +

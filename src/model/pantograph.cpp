@@ -11,7 +11,7 @@ PantographModel build_pantograph(const PantographDesc& d) {
   p.name = d.name;
   p.offset_m = d.offset_m;
   p.static_force_N = d.static_force_N;
-  p.constant_force = d.kind == "constant_force";
+  p.constant_force = d.kind == PantographKind::ConstantForce;
   if (p.constant_force) return p;
   if (d.aero_force_N.size() == 3) p.aero = {d.aero_force_N[0], d.aero_force_N[1], d.aero_force_N[2]};
   const int n = static_cast<int>(d.masses_kg.size());

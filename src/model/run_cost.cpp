@@ -25,9 +25,6 @@ constexpr double kFeBytes = 600, kStringBytes = 4000, kStaticBytes = 400;
 // the program itself with its libraries (OSMesa and LLVM, Cairo): 69 MB resident on the default scene
 constexpr double kProgramBytes = 80e6;
 
-double default_step_s(const std::string& model) {
-  return model == "fe" ? kFeDefaultStep_s : model == "string_modal" ? kStringDefaultStep_s : kStiffnessDefaultStep_s;
-}
 
 // the key a cost comes from, for the message's location: the first of these set by --set (the
 // change just made), else the speed
@@ -59,7 +56,7 @@ std::string cost_text(double v, bool bytes) {
 RunCost estimate_run_cost(const SceneDesc& s) {
   RunCost c;
   const RunDesc& r = s.run;
-  const double dt = r.time_step_s > 0 ? r.time_step_s : default_step_s(r.model);
+  const double dt = r.time_step_s > 0 ? r.time_step_s : default_time_step_s(r.model);
   const double v = r.speed_m_s();
   c.steps = (r.end_m - r.start_m) / v / dt;
   const double record_every = std::max(1.0, std::floor(1.0e-3 / dt + 1e-9));
@@ -70,15 +67,15 @@ RunCost estimate_run_cost(const SceneDesc& s) {
   // unknowns: the wire mesh (4 per station, 6 with a stitch wire) or the modes of both strings
   const double line = s.catenary.line_length_m();
   const double stations = line / r.element_length_m + 1;
-  const double per_station = s.catenary.kind == "stitched" ? 6 : 4;
+  const double per_station = s.catenary.kind == CatenaryKind::Stitched ? 6 : 4;
   double masses = 0;
   for (const auto& p : s.pantographs) masses += static_cast<double>(p.masses_kg.size());
   const double mesh = stations * per_station;
   const double pans = static_cast<double>(std::max<std::size_t>(1, s.pantographs.size()));
-  if (r.model == "fe") {
+  if (r.model == ModelKind::Fe) {
     c.unknowns = mesh + masses;
     c.cpu_s = c.steps * c.unknowns * kFeStep_s;
-  } else if (r.model == "string_modal") {
+  } else if (r.model == ModelKind::StringModal) {
     c.unknowns = 2.0 * r.modes + masses;
     c.cpu_s = c.steps * c.unknowns * kStringStep_s;
   } else {
@@ -91,8 +88,8 @@ RunCost estimate_run_cost(const SceneDesc& s) {
   const double supports = (s.analysis.window_end_m - s.analysis.window_start_m) / s.catenary.span_length_m + 2;
   const double recording = c.samples * 8 * (1 + 6 * pans + supports);
   const double series_text = c.samples * (12 + 52 * pans), supports_text = c.samples * (10 + 12 * supports);
-  const double solver = mesh * kStaticBytes + (r.model == "fe" ? mesh * kFeBytes : 0) +
-                        (r.model == "string_modal" ? 2.0 * r.modes * kStringBytes : 0);
+  const double solver = mesh * kStaticBytes + (r.model == ModelKind::Fe ? mesh * kFeBytes : 0) +
+                        (r.model == ModelKind::StringModal ? 2.0 * r.modes * kStringBytes : 0);
   c.output_bytes = series_text + supports_text + stations * 200;  // wire shapes, elasticity, droppers
   c.memory_bytes = kProgramBytes + recording + std::max(series_text, supports_text) + solver;
   return c;
@@ -123,7 +120,7 @@ void check_run_cost(const SceneDesc& s, const RunBudget& budget, std::vector<Sce
   const std::string lift = "; lift the budget with --no-budget to run it anyway";
   if (!(c.cpu_s <= budget.cpu_s))
     problem(key, "the run would need about " + cost_text(c.cpu_s, false) + " of computing (" + count_text(c.steps) +
-                     " steps x " + count_text(c.unknowns) + " unknowns, " + s.run.model + " model; budget " +
+                     " steps x " + count_text(c.unknowns) + " unknowns, " + std::string(name_of(s.run.model)) + " model; budget " +
                      cost_text(budget.cpu_s, false) + "): shorten it (a larger time step or element, fewer spans, "
                      "a shorter run)" + lift);
   if (!(c.memory_bytes <= budget.memory_bytes))

@@ -26,14 +26,14 @@ int station_of(const std::vector<double>& x, double at) {
 Mesh build_mesh(const SceneDesc& s) {
   const auto& c = s.catenary;
   const double L = c.span_length_m;
-  const bool wired = c.kind != "single_wire";
+  const bool wired = c.kind != CatenaryKind::SingleWire;
   // key points: supports, droppers, stitch-wire ends
   std::vector<double> keys;
   for (int j = 0; j <= c.span_count; ++j) keys.push_back(j * L);
   if (wired)
     for (int j = 0; j < c.span_count; ++j)
       for (double p : c.droppers.positions_m) keys.push_back(j * L + p);
-  if (c.kind == "stitched")
+  if (c.kind == CatenaryKind::Stitched)
     for (int j = 1; j < c.span_count; ++j) {
       keys.push_back(j * L - c.stitch_wire.length_m / 2);
       keys.push_back(j * L + c.stitch_wire.length_m / 2);
@@ -56,7 +56,7 @@ Mesh build_mesh(const SceneDesc& s) {
         m.dropper_station.push_back(station_of(m.x_m, j * L + p));
         const double half = c.stitch_wire.length_m / 2;
         const bool near_support = (p < half && j > 0) || (p > L - half && j + 1 < c.span_count);
-        m.dropper_on_stitch.push_back(c.kind == "stitched" && near_support);
+        m.dropper_on_stitch.push_back(c.kind == CatenaryKind::Stitched && near_support);
       }
   return m;
 }

@@ -77,7 +77,7 @@ ModalString modal_string(const SceneDesc& s, const WireDesc& w, int modes) {
 
 StringModal build_string_modal(const SceneDesc& s) {
   const auto& c = s.catenary;
-  const bool wired = c.kind != "single_wire";
+  const bool wired = c.kind != CatenaryKind::SingleWire;
   StringModal m;
   m.contact = modal_string(s, c.contact_wire, s.run.modes);
   if (wired) m.messenger = modal_string(s, c.messenger_wire, s.run.modes);

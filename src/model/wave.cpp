@@ -14,13 +14,13 @@ WaveFacts wave_facts(const SceneDesc& s) {
   const auto& c = s.catenary;
   const double v = s.run.speed_m_s();
   f.contact_wave_speed_m_s = wave_speed_m_s(c.contact_wire);
-  if (c.kind != "single_wire") f.messenger_wave_speed_m_s = wave_speed_m_s(c.messenger_wire);
-  if (c.kind == "stitched") f.stitch_wave_speed_m_s = wave_speed_m_s(c.stitch_wire);
+  if (c.kind != CatenaryKind::SingleWire) f.messenger_wave_speed_m_s = wave_speed_m_s(c.messenger_wire);
+  if (c.kind == CatenaryKind::Stitched) f.stitch_wave_speed_m_s = wave_speed_m_s(c.stitch_wire);
   const double cw = f.contact_wave_speed_m_s;
   f.speed_ratio = v / cw;
   f.doppler_factor = (cw - v) / (cw + v);
   // wave impedances Z = sqrt(T m); data.md section 4: r = Z_m / (Z_c + Z_m)
-  if (c.kind != "single_wire") {
+  if (c.kind != CatenaryKind::SingleWire) {
     const double zc = std::sqrt(c.contact_wire.tension_N * c.contact_wire.mass_per_length_kg_m);
     const double zm = std::sqrt(c.messenger_wire.tension_N * c.messenger_wire.mass_per_length_kg_m);
     f.reflection_coefficient = zm / (zc + zm);

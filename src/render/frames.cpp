@@ -90,7 +90,7 @@ LineGeometry line_geometry(const Model& m, const std::vector<double>& stations) 
   if (mesh.x_m.size() != stations.size()) throw std::logic_error("the wire field is not on the static model's stations");
   LineGeometry g;
   g.x_m = stations;
-  g.encumbrance_m = c.kind == "single_wire" ? 0.0 : c.encumbrance_m;
+  g.encumbrance_m = c.kind == CatenaryKind::SingleWire ? 0.0 : c.encumbrance_m;
   g.span_m = c.span_length_m;
   g.window_start_m = m.scene().analysis.window_start_m;
   g.window_end_m = m.scene().analysis.window_end_m;
@@ -115,7 +115,7 @@ LineGeometry line_geometry(const Model& m, const std::vector<double>& stations) 
     for (std::size_t i = 0; i < stations.size(); ++i) g.messenger_z_m[i] = g.contact_z_m[i] + g.messenger_z_m[i];
   }
   // stitch wires: a chord between the messenger at their ends, hanging a little below it
-  if (c.kind == "stitched")
+  if (c.kind == CatenaryKind::Stitched)
     for (std::size_t j = 1; j + 1 < g.support_x_m.size(); ++j) {
       const double xs = g.support_x_m[j], half = c.stitch_wire.length_m / 2;
       for (std::size_t i = 0; i < stations.size(); ++i) {

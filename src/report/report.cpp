@@ -195,7 +195,7 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
         continue;
       }
       for (const auto& p : c.eval.metrics.pantographs)
-        o << "<tr><td>" << html_escape(c.model) << (c.model == s.run.model ? " (this report)" : "") << "</td><td>"
+        o << "<tr><td>" << html_escape(c.model) << (c.model == name_of(s.run.model) ? " (this report)" : "") << "</td><td>"
           << html_escape(p.name) << "</td><td class=\"n\">" << num(p.mean_force_N) << "</td><td class=\"n\">"
           << num(p.std_force_N) << "</td><td class=\"n\">" << num(p.max_force_N) << "</td><td class=\"n\">"
           << num(p.min_force_N) << "</td><td class=\"n\">" << num(p.contact_loss_percent) << "</td><td class=\"n\">"
@@ -256,7 +256,7 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
   std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
   o << "<section id=\"run\"><h2>Run facts</h2><table>"
     << "<tr><th>wirewave</th><td>" << version() << " (" << git_commit() << ")</td></tr>"
-    << "<tr><th>model, integrator</th><td>" << html_escape(s.run.model) << ", " << integrator_name(m.integrator())
+    << "<tr><th>model, integrator</th><td>" << html_escape(name_of(s.run.model)) << ", " << integrator_name(m.integrator())
     << "</td></tr>"
     << "<tr><th>time step, steps</th><td>" << num(m.time_step_s()) << " s, " << rec.steps << "</td></tr>"
     << "<tr><th>unknowns</th><td>" << m.dofs() << "</td></tr>"

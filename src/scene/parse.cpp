@@ -668,9 +668,9 @@ void Loader::provenance(const toml::table& top) {
 bool Loader::gate_applies(const KeySpec& k, int index) const {
   if (k.gate_key.empty()) return true;
   std::string value;
-  if (k.gate_key == "catenary.kind") value = desc_.catenary.kind;
+  if (k.gate_key == "catenary.kind") value = name_of(desc_.catenary.kind);
   if (k.gate_key == "pantograph[].kind" && index >= 0 && static_cast<std::size_t>(index) < desc_.pantographs.size())
-    value = desc_.pantographs[static_cast<std::size_t>(index)].kind;
+    value = name_of(desc_.pantographs[static_cast<std::size_t>(index)].kind);
   return std::find(k.gate_values.begin(), k.gate_values.end(), value) != k.gate_values.end();
 }
 

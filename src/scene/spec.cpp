@@ -123,6 +123,47 @@ Access set_array(F field) {
           [field](const SceneDesc& s, int i) { return arr(field(const_cast<SceneDesc&>(s), i)); }};
 }
 
+// the kinds: the scene text of each value (the row's choices list the same names)
+template <typename E>
+struct EnumName {
+  E value;
+  const char* name;
+};
+const EnumName<CatenaryKind> kCatenaryKinds[] = {
+    {CatenaryKind::Simple, "simple"}, {CatenaryKind::Stitched, "stitched"}, {CatenaryKind::SingleWire, "single_wire"}};
+const EnumName<PantographKind> kPantographKinds[] = {{PantographKind::Lumped, "lumped"},
+                                                     {PantographKind::ConstantForce, "constant_force"}};
+const EnumName<ModelKind> kModelKinds[] = {
+    {ModelKind::Stiffness, "stiffness"}, {ModelKind::StringModal, "string_modal"}, {ModelKind::Fe, "fe"}};
+const EnumName<IntegratorKind> kIntegratorKinds[] = {{IntegratorKind::CentralDifference, "central_difference"},
+                                                     {IntegratorKind::Newmark, "newmark"}};
+
+template <typename E, std::size_t N>
+const char* enum_name(const EnumName<E> (&names)[N], E value) {
+  for (const auto& n : names)
+    if (n.value == value) return n.name;
+  return "?";
+}
+template <typename E, std::size_t N>
+E enum_value(const EnumName<E> (&names)[N], const std::string& text) {
+  for (const auto& n : names)
+    if (text == n.name) return n.value;
+  throw std::logic_error("not a kind: " + text);  // the loader checked the choices first
+}
+template <typename E, std::size_t N>
+std::vector<std::string> enum_choices(const EnumName<E> (&names)[N]) {
+  std::vector<std::string> out;
+  for (const auto& n : names) out.push_back(n.name);
+  return out;
+}
+
+// access to a kind through its names
+template <typename E, std::size_t N, typename F>
+Access set_enum(const EnumName<E> (&names)[N], F field) {
+  return {[&names, field](SceneDesc& s, int i, const Value& v) { field(s, i) = enum_value(names, v.text); },
+          [&names, field](const SceneDesc& s, int i) { return str(enum_name(names, field(const_cast<SceneDesc&>(s), i))); }};
+}
+
 #define FIELD(expr)                   \
   [](SceneDesc & s, int i) -> auto& { \
     (void)i;                          \
@@ -147,8 +188,8 @@ std::vector<KeySpec> build_table() {
                   .def(str("")));
 
   // catenary geometry
-  t.push_back(Key(make("catenary.kind", T::String, "", "Catenary type.", set_text(FIELD(s.catenary.kind))))
-                  .choose({"simple", "stitched", "single_wire"})
+  t.push_back(Key(make("catenary.kind", T::String, "", "Catenary type.", set_enum(kCatenaryKinds, FIELD(s.catenary.kind))))
+                  .choose(enum_choices(kCatenaryKinds))
                   .def(str("simple")));
   t.push_back(Key(make("catenary.span_count", T::Int, "", "Number of spans; supports at x = 0, L, ..., n L.",
                        set_int(FIELD(s.catenary.span_count))))
@@ -304,8 +345,8 @@ std::vector<KeySpec> build_table() {
                   .note("\"leading\" for the first, \"p<i>\" for the others"));
   t.push_back(
       Key(make("pantograph[].kind", T::String, "", "Lumped-mass chain, or a constant force (the paper's section 2.2).",
-               set_text([pan](SceneDesc& s, int i) -> std::string& { return pan(s, i).kind; })))
-          .choose({"lumped", "constant_force"})
+               set_enum(kPantographKinds, [pan](SceneDesc& s, int i) -> PantographKind& { return pan(s, i).kind; })))
+          .choose(enum_choices(kPantographKinds))
           .def(str("lumped")));
   t.push_back(
       Key(make("pantograph[].offset_m", T::Float, "m", "Distance behind the leading pantograph (0 for the first).",
@@ -360,15 +401,18 @@ std::vector<KeySpec> build_table() {
                   .def(num(50000.0)));
 
   // run
-  t.push_back(Key(make("run.model", T::String, "", "Catenary model.", set_text(FIELD(s.run.model))))
-                  .choose({"stiffness", "string_modal", "fe"})
+  t.push_back(Key(make("run.model", T::String, "", "Catenary model.", set_enum(kModelKinds, FIELD(s.run.model))))
+                  .choose(enum_choices(kModelKinds))
                   .def(str("stiffness")));
   t.push_back(
       Key(make("run.integrator", T::String, "",
                "Time integrator of the pantographs: the paper's eq. (13), or Newmark average "
                "acceleration.",
-               set_text(FIELD(s.run.integrator))))
-          .choose({"central_difference", "newmark"})
+               {[](SceneDesc& s, int, const Value& v) { s.run.integrator = enum_value(kIntegratorKinds, v.text); },
+                [](const SceneDesc& s, int) {
+                  return str(s.run.integrator ? enum_name(kIntegratorKinds, *s.run.integrator) : "");
+                }}))
+          .choose(enum_choices(kIntegratorKinds))
           .note("the model's default (stiffness and string_modal: central_difference, the only one string_modal takes; "
                 "fe: newmark, the only one it takes)"));
   // at least 1 km/h, already a quasi-static run: the steps, length / v / dt, grow without bound as v
@@ -625,3 +669,10 @@ std::string echo(std::string_view text, std::size_t max_chars) {
 }
 
 }  // namespace wirewave::spec
+
+namespace wirewave {
+const char* name_of(CatenaryKind kind) { return spec::enum_name(spec::kCatenaryKinds, kind); }
+const char* name_of(PantographKind kind) { return spec::enum_name(spec::kPantographKinds, kind); }
+const char* name_of(ModelKind kind) { return spec::enum_name(spec::kModelKinds, kind); }
+const char* name_of(IntegratorKind kind) { return spec::enum_name(spec::kIntegratorKinds, kind); }
+}  // namespace wirewave

@@ -40,7 +40,7 @@ void cross_check(SceneDesc& s, std::vector<SceneProblem>& problems) {
   const double L = c.span_length_m, line = c.line_length_m();
 
   // droppers: inside the span, strictly increasing; one problem of each kind, naming the first
-  if (c.kind != "single_wire") {
+  if (c.kind != CatenaryKind::SingleWire) {
     const auto& p = c.droppers.positions_m;
     std::size_t outside = 0, unsorted = 0, first_outside = 0, first_unsorted = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -58,7 +58,7 @@ void cross_check(SceneDesc& s, std::vector<SceneProblem>& problems) {
   }
 
   // stitch wire: shorter than a span, carries at least one dropper, ends away from droppers
-  if (c.kind == "stitched") {
+  if (c.kind == CatenaryKind::Stitched) {
     const double half = c.stitch_wire.length_m / 2;
     if (c.stitch_wire.length_m >= L)
       problem("catenary.stitch_wire.length_m", "must be shorter than the span (< " + fmt(L) + " m)");
@@ -82,7 +82,7 @@ void cross_check(SceneDesc& s, std::vector<SceneProblem>& problems) {
   for (std::size_t i = 0; i < s.pantographs.size(); ++i) {
     const auto& p = s.pantographs[i];
     const std::string pre = "pantograph[" + std::to_string(i) + "]";
-    if (p.kind == "lumped") {
+    if (p.kind == PantographKind::Lumped) {
       std::size_t n = p.masses_kg.size();
       if (p.stiffnesses_N_m.size() != n)
         problem(pre + ".stiffnesses_N_m", "has " + std::to_string(p.stiffnesses_N_m.size()) +

@@ -93,7 +93,7 @@ bool case_count(const Study& st, std::uint64_t* out) {
   std::uint64_t n = 1;  // grid: the empty product; one at a time: the base case
   for (const auto& p : st.parameters) {
     const std::uint64_t k = p.values.size();
-    if (st.design == "one_at_a_time" ? __builtin_add_overflow(n, k, &n) : __builtin_mul_overflow(n, k, &n))
+    if (st.design == StudyDesign::OneAtATime ? __builtin_add_overflow(n, k, &n) : __builtin_mul_overflow(n, k, &n))
       return false;
   }
   *out = n;
@@ -149,9 +149,9 @@ Study load_study(const std::string& path, std::int64_t max_cases) {
     const std::string stem = path.substr(path.find_last_of('/') + 1);
     st.name = stem.substr(0, stem.find('.'));
   }
-  st.design = t["design"].value_or(std::string("grid"));
-  if (st.design != "grid" && st.design != "one_at_a_time")
-    problem(t.get("design"), "design", "\"" + st.design + "\" is not allowed (one of grid, one_at_a_time)");
+  const std::string design = t["design"].value_or(std::string("grid"));
+  if (!design_from_name(design, st.design))
+    problem(t.get("design"), "design", "\"" + design + "\" is not allowed (one of grid, one_at_a_time)");
   if (const toml::node* sets = t.get("set")) {
     const toml::array* a = sets->as_array();
     if (!a) problem(sets, "set", "must be an array of \"KEY=VALUE\" strings, as --set takes");
@@ -307,8 +307,8 @@ std::int64_t count_cases(const Study& st, std::int64_t max_cases) {
   // refused: the count, and how it comes about
   std::string how;
   for (const auto& p : st.parameters)
-    how += (how.empty() ? "" : st.design == "grid" ? " x " : " + ") + std::to_string(p.values.size());
-  if (st.design == "one_at_a_time") how = "1 + " + how;
+    how += (how.empty() ? "" : st.design == StudyDesign::Grid ? " x " : " + ") + std::to_string(p.values.size());
+  if (st.design == StudyDesign::OneAtATime) how = "1 + " + how;
   char total[64];
   if (fits)
     std::snprintf(total, sizeof total, "%llu", static_cast<unsigned long long>(n));
@@ -325,7 +325,7 @@ StudyCase study_case(const Study& st, int index) {
   StudyCase c;
   c.index = index;
   c.level.assign(np, -1);
-  if (st.design == "one_at_a_time") {
+  if (st.design == StudyDesign::OneAtATime) {
     // the base case, then each parameter's values in turn
     std::size_t rest = static_cast<std::size_t>(index);
     for (std::size_t p = 0; p < np && rest > 0; ++p) {
@@ -369,7 +369,7 @@ std::string study_toml(const Study& st, int case_count, int shard, int shard_cou
   o << "# The study these results belong to; `wirewave sweep-merge` reads it back.\nschema_version = 1\nname = "
     << json_string(st.name) << "\ndescription = " << json_string(st.description)
     << "\nsource = " << json_string(st.source_path) << "\nscene = " << json_string(st.scene_path)
-    << "\ndesign = " << json_string(st.design) << "\npantographs = " << st.pantographs << "\nset = [";
+    << "\ndesign = " << json_string(name_of(st.design)) << "\npantographs = " << st.pantographs << "\nset = [";
   for (std::size_t i = 0; i < st.sets.size(); ++i) o << (i ? ", " : "") << json_string(st.sets[i]);
   o << "]\ncases = " << case_count << "\n\n[shard]\nindex = " << shard << "\ncount = " << shard_count << "\n";
   for (const auto& p : st.parameters) {
@@ -446,9 +446,9 @@ Study read_study_toml(const std::string& path, int* case_count_out, int* shard, 
   st.source_path = r.text(t, "source", "source");
   st.scene_path = r.text(t, "scene", "scene");
   if (st.scene_path.empty()) r.bad(t.get("scene"), "scene", "empty");
-  st.design = r.text(t, "design", "design");
-  if (st.design != "grid" && st.design != "one_at_a_time")
-    r.bad(t.get("design"), "design", "\"" + st.design + "\" is not a design (grid or one_at_a_time)");
+  const std::string design = r.text(t, "design", "design");
+  if (!design_from_name(design, st.design))
+    r.bad(t.get("design"), "design", "\"" + design + "\" is not a design (grid or one_at_a_time)");
   st.pantographs = static_cast<int>(r.integer(t, "pantographs", "pantographs", 1, 1000));
   st.sets = r.texts(t, "set", "set", false);
   const std::int64_t cases = r.integer(t, "cases", "cases", 0, kMaxCasesCeiling);
@@ -487,7 +487,7 @@ Study read_study_toml(const std::string& path, int* case_count_out, int* shard, 
     r.bad(t.get("cases"), "cases",
           std::to_string(cases) + ", but the [[vary]] values give " +
               (case_count(st, &expected) ? std::to_string(expected) : std::string("more than 2^64")) + " cases (" +
-              st.design + ")");
+              name_of(st.design) + ")");
   *case_count_out = static_cast<int>(cases);
   *shard = static_cast<int>(index);
   *shard_count = static_cast<int>(count);
@@ -628,6 +628,17 @@ std::string case_folder(int index) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "cases/case_%04d", index);
   return buf;
+}
+
+const char* name_of(StudyDesign design) { return design == StudyDesign::Grid ? "grid" : "one_at_a_time"; }
+
+bool design_from_name(const std::string& name, StudyDesign& out) {
+  for (StudyDesign d : {StudyDesign::Grid, StudyDesign::OneAtATime})
+    if (name == name_of(d)) {
+      out = d;
+      return true;
+    }
+  return false;
 }
 
 }  // namespace wirewave

@@ -58,7 +58,7 @@ std::vector<const ResultRow*> rows_of(const Study& st, std::size_t p, const std:
   for (const auto& r : rows) {
     if (!r.ok) continue;
     bool on_line = true;
-    if (st.design == "one_at_a_time")
+    if (st.design == StudyDesign::OneAtATime)
       for (std::size_t q = 0; q < st.parameters.size(); ++q)
         if (q != p && cell(r, static_cast<long>(3 + q)) != st.parameters[q].base_value) on_line = false;
     if (on_line) out.push_back(&r);
@@ -180,7 +180,7 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
       for (const auto& r : rows) {
         double v = 0;
         if (!r.ok || !number(cell(r, sc), &v)) continue;
-        if (st.design == "one_at_a_time" && r.index != 0) continue;
+        if (st.design == StudyDesign::OneAtATime && r.index != 0) continue;
         base += v;
         n += 1;
       }
@@ -246,7 +246,7 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
     << "</td></tr><tr><th>base overrides</th><td>";
   for (const auto& s : st.sets) o << "<span class=\"mark\">" << html_escape(s) << "</span> ";
   o << "</td></tr><tr><th>design</th><td>"
-    << (st.design == "grid" ? "full grid (every combination)" : "one parameter at a time around the base")
+    << (st.design == StudyDesign::Grid ? "full grid (every combination)" : "one parameter at a time around the base")
     << "</td></tr><tr><th>cases</th><td>" << rows.size() << " (" << failed << " failed)</td></tr></table>\n<table>"
     << "<tr><th>parameter</th><th>base value</th><th>values</th></tr>\n";
   for (const auto& p : st.parameters) {
@@ -256,8 +256,8 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
   }
   o << "</table></section>\n<section id=\"sensitivity\"><h2>Sensitivity ranking</h2><p>Each bar spans the "
        "statistic's values over the parameter's range"
-    << (st.design == "grid" ? " (means over the other parameters)" : " (the others at their base values)")
-    << "; the dashed line is the " << (st.design == "grid" ? "mean of every case" : "base case")
+    << (st.design == StudyDesign::Grid ? " (means over the other parameters)" : " (the others at their base values)")
+    << "; the dashed line is the " << (st.design == StudyDesign::Grid ? "mean of every case" : "base case")
     << ". Largest change first.</p>\n";
   for (const auto& f : sensitivity) o << figure_html(f);
   o << "</section>\n<section id=\"against\"><h2>Every metric against every parameter</h2>\n";

@@ -59,7 +59,8 @@ bool is_problem_line(const std::string& l, bool bare_file) {
   // a command-line option or value: "--set", "--output", "--fps" ...
   if (where.size() > 2 && where.compare(0, 2, "--") == 0 && where.find_first_of(": ") == std::string::npos) return true;
   // FILE:LINE:COL with numeric LINE >= 1 and COL
-  const auto c2 = where.rfind(':'), c1 = c2 == std::string::npos || c2 == 0 ? std::string::npos : where.rfind(':', c2 - 1);
+  const auto c2 = where.rfind(':'),
+             c1 = c2 == std::string::npos || c2 == 0 ? std::string::npos : where.rfind(':', c2 - 1);
   if (c1 == std::string::npos) return bare_file && !where.empty();
   const std::string line = where.substr(c1 + 1, c2 - c1 - 1), col = where.substr(c2 + 1);
   auto digits = [](const std::string& s) {
@@ -167,8 +168,9 @@ CliRun run_cli(const std::string& args, const std::string& cwd, const std::strin
   static int calls = 0;
   const std::string dir = temp_dir("cli-capture-" + std::to_string(::getpid()) + "-" + std::to_string(++calls));
   const std::string out = dir + "/out.txt", err = dir + "/err.txt";
-  const std::string cmd = (cwd.empty() ? std::string() : "cd '" + cwd + "' && ") + (env.empty() ? "" : "env " + env + " ") +
-                          "'" + WIREWAVE_EXE + "' " + args + " >'" + out + "' 2>'" + err + "' </dev/null";
+  const std::string cmd = (cwd.empty() ? std::string() : "cd '" + cwd + "' && ") +
+                          (env.empty() ? "" : "env " + env + " ") + "'" + WIREWAVE_EXE + "' " + args + " >'" + out +
+                          "' 2>'" + err + "' </dev/null";
   const int status = std::system(cmd.c_str());
   CliRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -29,8 +29,8 @@ enum class Coupling {
 
 /// A lumped pantograph's head over a step without contact force: free height and compliance.
 struct HeadPrediction {
-  double head_free_m = 0;    ///< head height at t_{k+1} with no contact force [m]
-  double compliance_m_N = 0; ///< head lowering per newton of contact force [m/N]
+  double head_free_m = 0;     ///< head height at t_{k+1} with no contact force [m]
+  double compliance_m_N = 0;  ///< head lowering per newton of contact force [m/N]
 };
 
 /// The buffers the shared step keeps between steps (models derive their own scratch from it).

@@ -19,8 +19,8 @@ struct SourceLoc {
 /// One problem in a scene: where, which key, what is wrong and what is allowed.
 struct SceneProblem {
   SourceLoc loc;
-  std::string key;      ///< dotted key, e.g. "pantograph[1].offset_m"
-  std::string message;  ///< what is wrong, ending with what is allowed in parentheses
+  std::string key;           ///< dotted key, e.g. "pantograph[1].offset_m"
+  std::string message;       ///< what is wrong, ending with what is allowed in parentheses
   bool consistency = false;  ///< found by the cross-checks of values that are each valid
 
   /// "FILE:LINE:COL: error: KEY: message", the format of every scene error.

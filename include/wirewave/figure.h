@@ -44,10 +44,10 @@ struct Figure {
   std::string title;
   Axis x, y_left, y_right;
   std::vector<Series> series;
-  std::vector<double> marks_x;  ///< dashed vertical lines at these x (e.g. the evaluation window)
+  std::vector<double> marks_x;           ///< dashed vertical lines at these x (e.g. the evaluation window)
   std::vector<std::string> mark_labels;  ///< optional text at the top of each mark, same order
-  std::vector<Band> bands;      ///< range chart rows (then series and axes are unused)
-  std::vector<SpanRow> spans;   ///< tornado chart rows, top first, on the x axis (marks_x: the base line)
+  std::vector<Band> bands;               ///< range chart rows (then series and axes are unused)
+  std::vector<SpanRow> spans;            ///< tornado chart rows, top first, on the x axis (marks_x: the base line)
   int width_px = 900;
   int height_px = 500;
   /// Whether any series uses the right axis.

@@ -65,8 +65,8 @@ class ChainIntegrator {
   /// Strain energy held at the static deflection under F0 alone, 1/2 F0^T K^-1 F0 [J].
   double static_energy_J() const;
 
-  /// Newmark only (throws std::logic_error otherwise): the chain's next state without contact force, and how the head answers a
-  /// contact force (the coupling seam for catenaries solved together with the pantographs).
+  /// Newmark only (throws std::logic_error otherwise): the chain's next state without contact force, and how the head
+  /// answers a contact force (the coupling seam for catenaries solved together with the pantographs).
   struct Prediction {
     std::vector<double> y_free;        ///< displacement at t_{k+1} with no contact force [m]
     std::vector<double> y_per_newton;  ///< change of displacement per newton pushing the head down [m/N]

@@ -4,8 +4,8 @@
 #include <string>
 
 #include "wirewave/metrics.h"
-#include "wirewave/output_folder.h"
 #include "wirewave/model.h"
+#include "wirewave/output_folder.h"
 #include "wirewave/recording.h"
 #include "wirewave/validation.h"
 
@@ -49,8 +49,8 @@ std::string run_toml(const Model& model, const Recording& rec);
 /// Write the output files of `simulate` (series.csv, metrics.json, elasticity.csv, and
 /// droppers.csv for the fe model; supports.csv, wire_shapes.csv and run.toml for `--from`; with
 /// `frames` also frames.bin) into an existing folder.
-void write_simulation_files(const std::string& dir, const Model& model, const Recording& rec,
-                            const Evaluation& eval, bool frames = false);
+void write_simulation_files(const std::string& dir, const Model& model, const Recording& rec, const Evaluation& eval,
+                            bool frames = false);
 
 /// A simulate folder read back: the Recording and the filtered forces it was written from
 /// (to the precision of its CSV files; the wire snapshots from frames.bin when it is there).

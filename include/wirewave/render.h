@@ -48,7 +48,7 @@ std::vector<FrameState> frame_states(const Model& model, const Recording& rec, d
 
 /// The line at rest, as the frames draw it: stations, static heights, droppers, supports.
 struct LineGeometry {
-  std::vector<double> x_m;                        ///< stations (Recording::field_x_m)
+  std::vector<double> x_m;                         ///< stations (Recording::field_x_m)
   std::vector<double> contact_z_m, messenger_z_m;  ///< static heights at the stations [m]
   std::vector<double> stitch_z_m;                  ///< stitch-wire height (NaN where there is none)
   std::vector<double> support_x_m;                 ///< every support
@@ -84,9 +84,9 @@ RenderOptions render_options(const SceneDesc& scene, View view);
 namespace frame_colour {
 inline constexpr std::uint32_t kBackground = 0xF5F7FA, kContactWire = 0xB35A00, kMessenger = 0x1F4E8C,
                                kStitch = 0x3C8DD6, kDropperSlack = 0xE6007E, kDropperLow = 0xE69F00,
-                               kDropperStatic = 0x6E6E6E, kDropperHigh = 0x009E73, kHead = 0xCC0066,
-                               kFrame = 0x4A4A4A, kRoof = 0x3A3F47, kMast = 0x8C8C8C, kGround = 0xD9DDE2,
-                               kHudGauge = 0x0072B2, kHudLoss = 0xD55E00;
+                               kDropperStatic = 0x6E6E6E, kDropperHigh = 0x009E73, kHead = 0xCC0066, kFrame = 0x4A4A4A,
+                               kRoof = 0x3A3F47, kMast = 0x8C8C8C, kGround = 0xD9DDE2, kHudGauge = 0x0072B2,
+                               kHudLoss = 0xD55E00;
 }
 
 /// Vertex of the draw list: pixel position (top-down), depth 0 (front) .. 1, colour.
@@ -105,10 +105,10 @@ struct Hud {
     bool contact_lost = false;
   };
   std::vector<Gauge> gauges;
-  double scale_bar_px = 0;       ///< length of the horizontal scale bar
-  std::string scale_bar_label;   ///< e.g. "10 m"
-  double uplift_bar_px = 0;      ///< length of the vertical bar of 10 cm of uplift, magnified
-  bool dropper_legend = false;   ///< the run has dropper forces: show what their colours mean
+  double scale_bar_px = 0;      ///< length of the horizontal scale bar
+  std::string scale_bar_label;  ///< e.g. "10 m"
+  double uplift_bar_px = 0;     ///< length of the vertical bar of 10 cm of uplift, magnified
+  bool dropper_legend = false;  ///< the run has dropper forces: show what their colours mean
 };
 
 /// A frame as data.
@@ -153,8 +153,8 @@ class VideoWriter {
   void close();
 
  private:
-  int fd_ = -1;    // write end of ffmpeg's standard input
-  int pid_ = -1;   // the ffmpeg process
+  int fd_ = -1;   // write end of ffmpeg's standard input
+  int pid_ = -1;  // the ffmpeg process
   std::string path_;
   std::size_t frame_bytes_ = 0;
 };
@@ -165,7 +165,6 @@ bool ffmpeg_available();
 /// Throw SceneError (exit 2, at --format) naming what needs ffmpeg and how to install it, when it
 /// is not on the PATH: a run that cannot make its video is refused before it starts.
 void require_ffmpeg(const std::string& what_needs_it);
-
 
 /// A small looping GIF preview (palette from the video) of an MP4; throws RunError on failure.
 void gif_from_video(const std::string& mp4_path, const std::string& gif_path, int width_px, double fps);

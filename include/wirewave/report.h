@@ -36,10 +36,10 @@ struct ReportTiming {
 
 /// One model's run of the scene, for the side-by-side comparison.
 struct ComparedModel {
-  std::string model;  ///< run.model
-  std::string error;  ///< why the run failed or was refused ("" when it ran)
-  Recording rec;      ///< its pantograph traces and wall time (no wire snapshots)
-  Evaluation eval;    ///< its filtered forces and statistics
+  std::string model;       ///< run.model
+  std::string error;       ///< why the run failed or was refused ("" when it ran)
+  Recording rec;           ///< its pantograph traces and wall time (no wire snapshots)
+  Evaluation eval;         ///< its filtered forces and statistics
   double simulated_s = 0;  ///< simulated duration [s]
   long dofs = 0;           ///< unknowns
 };

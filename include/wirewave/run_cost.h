@@ -11,14 +11,14 @@ namespace wirewave {
 
 /// The estimated cost of one run of a scene (doubles: an absurd scene must not overflow).
 struct RunCost {
-  double steps = 0;             ///< time steps from run.start_m to run.end_m
-  double unknowns = 0;          ///< catenary unknowns (fe: mesh; string_modal: modes) + pantograph masses
-  double samples = 0;           ///< recorded samples (one per sample interval <= 1 ms)
-  double sample_s = 0;          ///< sample interval of the recording [s]
-  double window_samples = 0;    ///< samples of the leading pantograph inside the evaluation window
-  double cpu_s = 0;             ///< computing time on one core [s] (a slow machine's, see run_cost.cpp)
-  double memory_bytes = 0;      ///< peak memory of the run [bytes]
-  double output_bytes = 0;      ///< size of a simulate folder without frames.bin [bytes]
+  double steps = 0;           ///< time steps from run.start_m to run.end_m
+  double unknowns = 0;        ///< catenary unknowns (fe: mesh; string_modal: modes) + pantograph masses
+  double samples = 0;         ///< recorded samples (one per sample interval <= 1 ms)
+  double sample_s = 0;        ///< sample interval of the recording [s]
+  double window_samples = 0;  ///< samples of the leading pantograph inside the evaluation window
+  double cpu_s = 0;           ///< computing time on one core [s] (a slow machine's, see run_cost.cpp)
+  double memory_bytes = 0;    ///< peak memory of the run [bytes]
+  double output_bytes = 0;    ///< size of a simulate folder without frames.bin [bytes]
 };
 
 /// The limits a run must stay inside. Defaults: 1 h of computing, 8 GB of memory, 4 GB of output,

@@ -45,8 +45,8 @@ struct DropperDesc {
 
 /// Interior supports (the end supports anchor both wires).
 struct SupportDesc {
-  double steady_arm_mass_kg = 0.0;               ///< [kg]
-  double steady_arm_stiffness_N_m = 0.0;         ///< vertical spring on the contact wire [N/m]
+  double steady_arm_mass_kg = 0.0;                 ///< [kg]
+  double steady_arm_stiffness_N_m = 0.0;           ///< vertical spring on the contact wire [N/m]
   double messenger_support_stiffness_N_m = 5.0e5;  ///< vertical spring on the messenger [N/m]
 };
 
@@ -73,12 +73,12 @@ struct CatenaryDesc {
 struct PantographDesc {
   std::string name;
   PantographKind kind = PantographKind::Lumped;
-  double offset_m = 0.0;                ///< distance behind the leading pantograph [m]
-  double static_force_N = 120.0;        ///< F0 on the lowest mass (constant_force: the force) [N]
-  double head_width_m = 0.0;            ///< string_modal: contact force spread (the paper's l_F) [m]
-  std::vector<double> masses_kg;        ///< m1 = head first
-  std::vector<double> stiffnesses_N_m;  ///< k_i joins mass i to i+1; the last joins the roof
-  std::vector<double> dampings_Ns_m;    ///< c_i, same layout as k_i
+  double offset_m = 0.0;                            ///< distance behind the leading pantograph [m]
+  double static_force_N = 120.0;                    ///< F0 on the lowest mass (constant_force: the force) [N]
+  double head_width_m = 0.0;                        ///< string_modal: contact force spread (the paper's l_F) [m]
+  std::vector<double> masses_kg;                    ///< m1 = head first
+  std::vector<double> stiffnesses_N_m;              ///< k_i joins mass i to i+1; the last joins the roof
+  std::vector<double> dampings_Ns_m;                ///< c_i, same layout as k_i
   std::vector<double> aero_force_N{0.0, 0.0, 0.0};  ///< c0 + c1 v + c2 v^2 (v in km/h) on the head [N]
 };
 

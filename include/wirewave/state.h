@@ -35,9 +35,9 @@ using SparseForces = std::vector<std::pair<SparseVector, double>>;
 /// The wires at one instant: uplift from static equilibrium at every station of `field_x_m`.
 struct WireSnapshot {
   double time_s = 0.0;
-  std::vector<double> contact_m;    ///< contact-wire uplift [m]
-  std::vector<double> messenger_m;  ///< messenger uplift [m] (empty where the model has none)
-  std::vector<double> stitch_m;     ///< stitch-wire uplift [m] (fe model on a stitched catenary)
+  std::vector<double> contact_m;        ///< contact-wire uplift [m]
+  std::vector<double> messenger_m;      ///< messenger uplift [m] (empty where the model has none)
+  std::vector<double> stitch_m;         ///< stitch-wire uplift [m] (fe model on a stitched catenary)
   std::vector<double> dropper_force_N;  ///< force in each dropper, line order, 0 when slack [N]
                                         ///< (empty where the model has no dropper forces)
 };

@@ -18,7 +18,6 @@ const char* name_of(StudyDesign design);
 /// The design a name gives, or false.
 bool design_from_name(const std::string& name, StudyDesign& out);
 
-
 /// One varied scene key and its values (TOML value texts).
 struct StudyParameter {
   std::string key;
@@ -44,8 +43,8 @@ struct Study {
 /// One case of a study: which value of each parameter (-1: the base value) and its overrides.
 struct StudyCase {
   int index = 0;
-  std::vector<int> level;          ///< per parameter
-  std::vector<std::string> sets;   ///< the study's base overrides, then this case's, KEY=VALUE
+  std::vector<int> level;         ///< per parameter
+  std::vector<std::string> sets;  ///< the study's base overrides, then this case's, KEY=VALUE
 };
 
 /// The default limit on the number of cases of a study (`sweep --max-cases` lifts it): far above
@@ -129,8 +128,8 @@ double default_case_timeout_s(const Study& study);
 
 /// Options of a study run.
 struct StudyRun {
-  int jobs = 1;               ///< worker processes
-  bool case_reports = true;   ///< write the full report of every case under cases/
+  int jobs = 1;              ///< worker processes
+  bool case_reports = true;  ///< write the full report of every case under cases/
   /// A case still running after this many seconds is stopped (its worker killed) and recorded
   /// as failed; 0: no limit.
   double case_timeout_s = kDefaultCaseTimeout_s;

@@ -13,8 +13,9 @@ extern "C" void on_signal(int sig) { received = sig; }
 }  // namespace
 
 Interrupted::Interrupted(int signal_number)
-    : std::runtime_error(std::string("interrupted by ") +
-                         (signal_number == SIGINT ? "SIGINT" : signal_number == SIGHUP ? "SIGHUP" : "SIGTERM")),
+    : std::runtime_error(std::string("interrupted by ") + (signal_number == SIGINT   ? "SIGINT"
+                                                           : signal_number == SIGHUP ? "SIGHUP"
+                                                                                     : "SIGTERM")),
       signal_(signal_number) {}
 
 void install_interrupt_handlers() {

@@ -65,7 +65,8 @@ int bench_render(const BenchArgs& args) {
     o.view = View::Follow;
     const auto t0 = std::chrono::steady_clock::now();
     VideoWriter video(tmp + "/video.mp4", o.width_px, o.height_px, fps);
-    for (std::size_t k = 0; k < 300; ++k) video.add(renderer.render(build_draw_list(line, frames[k % frames.size()], o)));
+    for (std::size_t k = 0; k < 300; ++k)
+      video.add(renderer.render(build_draw_list(line, frames[k % frames.size()], o)));
     video.close();
     std::printf("MP4 of 10 s at 30 fps     %.2f s (%zu bytes)\n", seconds_since(t0),
                 static_cast<std::size_t>(std::filesystem::file_size(tmp + "/video.mp4")));

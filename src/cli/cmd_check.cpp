@@ -43,9 +43,10 @@ int check(const SceneArgs& args) {
   }
   std::printf("elasticity       max %.3e m/N, min %.3e m/N, uniformity %.3f (window %.1f-%.1f m)\n", e.max_m_N,
               e.min_m_N, e.uniformity, scene.analysis.window_start_m, scene.analysis.window_end_m);
-  std::printf("model            %s, integrator %s\n", name_of(scene.run.model), integrator_name(m.integrator()).c_str());
-  std::printf("time step        %.3e s (central-difference limit %.3e s), %ld steps, %.3f s simulated\n", m.time_step_s(),
-              m.stability_limit_s(), m.steps(), m.duration_s());
+  std::printf("model            %s, integrator %s\n", name_of(scene.run.model),
+              integrator_name(m.integrator()).c_str());
+  std::printf("time step        %.3e s (central-difference limit %.3e s), %ld steps, %.3f s simulated\n",
+              m.time_step_s(), m.stability_limit_s(), m.steps(), m.duration_s());
   std::printf("estimate         up to %s of computing, %s of memory, %s of output (budget %s, %s, %s%s)\n",
               cost_text(cost.cpu_s, false).c_str(), cost_text(cost.memory_bytes, true).c_str(),
               cost_text(cost.output_bytes, true).c_str(), cost_text(RunBudget{}.cpu_s, false).c_str(),
@@ -55,8 +56,8 @@ int check(const SceneArgs& args) {
   int chain_dofs = 0;
   for (const auto& p : m.pantographs()) chain_dofs += p.n_masses;
   std::printf("unknowns         %d (%s %d, pantographs %d; static catenary %d on %zu stations)\n", m.dofs(),
-              scene.run.model == ModelKind::StringModal ? "string modes" : "catenary", m.dofs() - chain_dofs, chain_dofs,
-              m.statics().dofs(), m.statics().mesh().x_m.size());
+              scene.run.model == ModelKind::StringModal ? "string modes" : "catenary", m.dofs() - chain_dofs,
+              chain_dofs, m.statics().dofs(), m.statics().mesh().x_m.size());
   for (const auto& p : m.pantographs()) {
     std::printf("pantograph       %s: %s, offset %.1f m, F0 %.1f N", p.name.c_str(),
                 p.constant_force ? "constant force" : "lumped", p.offset_m, p.static_force_N);

@@ -20,12 +20,15 @@ int plot(const PlotArgs& args) {
   check_output_dir(args.out_dir, inputs);  // refused before the run, not after it
   const CompletedRun run = run_scene(args, "simulate");
   const auto figures = standard_figures(run.model, run.rec, run.eval);
-  write_dir_atomically(args.out_dir, [&](const std::string& dir) {
-    for (const auto& nf : figures) {
-      write_figure_png(nf.figure, dir + "/" + nf.name + ".png");
-      write_figure_svg(nf.figure, dir + "/" + nf.name + ".svg");
-    }
-  }, inputs);
+  write_dir_atomically(
+      args.out_dir,
+      [&](const std::string& dir) {
+        for (const auto& nf : figures) {
+          write_figure_png(nf.figure, dir + "/" + nf.name + ".png");
+          write_figure_svg(nf.figure, dir + "/" + nf.name + ".svg");
+        }
+      },
+      inputs);
   if (!args.quiet) std::printf("wrote %zu figures (PNG and SVG) to %s\n", figures.size(), args.out_dir.c_str());
   return 0;
 }
@@ -35,7 +38,9 @@ void register_plot(CLI::App& app, std::function<int()>& run) {
   auto args = std::make_shared<PlotArgs>();
   auto* sub = app.add_subcommand("plot", "run a scene and write its figures (PNG and SVG)");
   add_scene_args(sub, *args);
-  sub->add_option("-o,--output", args->out_dir, "output folder: new, empty or an earlier wirewave output (replaced as a whole when it succeeds)")->required();
+  sub->add_option("-o,--output", args->out_dir,
+                  "output folder: new, empty or an earlier wirewave output (replaced as a whole when it succeeds)")
+      ->required();
   sub->callback([&run, args] { run = [args] { return guarded([&] { return plot(*args); }); }; });
 }
 

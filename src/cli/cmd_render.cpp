@@ -122,7 +122,7 @@ int render(const RenderArgs& a) {
   // the run, keeping the wire field around every frame time, or a simulate --frames folder (made
   // from the scene as --set gives it: the options change only the drawing)
   CompletedRun run = !a.from_dir.empty() ? reuse_run(a, a.from_dir)  // a.sets: the options are not in them
-                                          : CompletedRun{scene, build_model(scene, budget_of(a)), {}, {}};
+                                         : CompletedRun{scene, build_model(scene, budget_of(a)), {}, {}};
   const Model& model = run.model;
   Recording& rec = run.rec;
   check_budget(a, scene, model);
@@ -134,45 +134,50 @@ int render(const RenderArgs& a) {
   } else {
     tell_before_run(a, model);
     Progress bar(a.quiet, "simulate");
-    rec = simulate(model, [&](double f) { bar(f); }, frame_field_steps(model, fps));
+    rec = simulate(
+        model, [&](double f) { bar(f); }, frame_field_steps(model, fps));
   }
   const auto frames = frame_states(model, rec, fps);
   const LineGeometry line = line_geometry(model, rec.field_x_m);
 
   // draw every frame, write PNGs or feed the video
   const auto start = std::chrono::steady_clock::now();
-  write_dir_atomically(a.out_dir, [&](const std::string& dir) {
-    FrameRenderer renderer(o.width_px, o.height_px);
-    std::unique_ptr<VideoWriter> video;
-    const std::string mp4 = dir + "/" + (a.format == "gif" ? "video.tmp.mp4" : "video.mp4");
-    if (a.format != "png") video = std::make_unique<VideoWriter>(mp4, o.width_px, o.height_px, fps);
-    Progress bar(a.quiet, "render");
-    for (std::size_t k = 0; k < frames.size(); ++k) {
-      const auto& px = renderer.render(build_draw_list(line, frames[k], o));
-      if (video) {
-        video->add(px);
-        if (k == 0) write_png(dir + "/poster.png", px.data(), o.width_px, o.height_px, o.width_px * 4);
-      } else {
-        char name[32];
-        std::snprintf(name, sizeof name, "/frame_%05zu.png", k);
-        write_png(dir + name, px.data(), o.width_px, o.height_px, o.width_px * 4);
-      }
-      bar(static_cast<double>(k + 1) / static_cast<double>(frames.size()));
-      check_interrupt();  // SIGINT/SIGTERM: stop between frames
-    }
-    if (video) video->close();
-    if (a.format == "gif") {
-      gif_from_video(mp4, dir + "/preview.gif", std::min(o.width_px, 480), std::min(fps, 15.0));
-      std::filesystem::remove(mp4);
-    }
-  }, inputs);
+  write_dir_atomically(
+      a.out_dir,
+      [&](const std::string& dir) {
+        FrameRenderer renderer(o.width_px, o.height_px);
+        std::unique_ptr<VideoWriter> video;
+        const std::string mp4 = dir + "/" + (a.format == "gif" ? "video.tmp.mp4" : "video.mp4");
+        if (a.format != "png") video = std::make_unique<VideoWriter>(mp4, o.width_px, o.height_px, fps);
+        Progress bar(a.quiet, "render");
+        for (std::size_t k = 0; k < frames.size(); ++k) {
+          const auto& px = renderer.render(build_draw_list(line, frames[k], o));
+          if (video) {
+            video->add(px);
+            if (k == 0) write_png(dir + "/poster.png", px.data(), o.width_px, o.height_px, o.width_px * 4);
+          } else {
+            char name[32];
+            std::snprintf(name, sizeof name, "/frame_%05zu.png", k);
+            write_png(dir + name, px.data(), o.width_px, o.height_px, o.width_px * 4);
+          }
+          bar(static_cast<double>(k + 1) / static_cast<double>(frames.size()));
+          check_interrupt();  // SIGINT/SIGTERM: stop between frames
+        }
+        if (video) video->close();
+        if (a.format == "gif") {
+          gif_from_video(mp4, dir + "/preview.gif", std::min(o.width_px, 480), std::min(fps, 15.0));
+          std::filesystem::remove(mp4);
+        }
+      },
+      inputs);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!a.quiet)
-    std::printf("%zu frames (%s view, %d x %d, %.6g fps, t = k / fps up to %.3f s) in %.2f s (%.1f frames/s; simulation "
-                "%.2f s%s); wrote %s\n",
-                frames.size(), view_name(view), o.width_px, o.height_px, fps, frames.back().time_s, wall,
-                static_cast<double>(frames.size()) / wall, rec.wall_time_s, a.from_dir.empty() ? "" : ", reused",
-                a.out_dir.c_str());
+    std::printf(
+        "%zu frames (%s view, %d x %d, %.6g fps, t = k / fps up to %.3f s) in %.2f s (%.1f frames/s; simulation "
+        "%.2f s%s); wrote %s\n",
+        frames.size(), view_name(view), o.width_px, o.height_px, fps, frames.back().time_s, wall,
+        static_cast<double>(frames.size()) / wall, rec.wall_time_s, a.from_dir.empty() ? "" : ", reused",
+        a.out_dir.c_str());
   return 0;
 }
 }  // namespace

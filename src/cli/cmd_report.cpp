@@ -1,8 +1,8 @@
 // wirewave report [SCENE] [-o DIR]: run a scene and write its HTML report folder.
-#include <optional>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "common.h"
 #include "subcommands.h"

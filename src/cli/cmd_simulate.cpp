@@ -39,9 +39,10 @@ int simulate_cmd(const SimulateArgs& args) {
     std::printf("%-12s %8.1f %8.1f %9.1f %9.1f %8.1f %8.1f %7.2f %10.1f\n", p.name.c_str(), p.mean_force_N,
                 p.std_force_N, p.stat_max_force_N, p.stat_min_force_N, p.max_force_N, p.min_force_N,
                 p.contact_loss_percent, 1000 * p.max_support_uplift_m);
-  std::printf("wrote %s/{series.csv,metrics.json,elasticity.csv%s} (and supports.csv, wire_shapes.csv, run.toml%s "
-              "for `--from`)\n",
-              args.out_dir.c_str(), m.line().form_found ? ",droppers.csv" : "", args.frames ? ", frames.bin" : "");
+  std::printf(
+      "wrote %s/{series.csv,metrics.json,elasticity.csv%s} (and supports.csv, wire_shapes.csv, run.toml%s "
+      "for `--from`)\n",
+      args.out_dir.c_str(), m.line().form_found ? ",droppers.csv" : "", args.frames ? ", frames.bin" : "");
   return 0;
 }
 }  // namespace
@@ -50,7 +51,8 @@ void register_simulate(CLI::App& app, std::function<int()>& run) {
   auto args = std::make_shared<SimulateArgs>();
   auto* sub = app.add_subcommand("simulate", "run a scene and write series.csv, metrics.json, elasticity.csv");
   add_scene_args(sub, *args);
-  sub->add_option("-o,--output", args->out_dir, "output folder: new, empty or an earlier wirewave output (replaced as a whole when the run succeeds)")
+  sub->add_option("-o,--output", args->out_dir,
+                  "output folder: new, empty or an earlier wirewave output (replaced as a whole when the run succeeds)")
       ->required();
   sub->add_flag("--frames", args->frames,
                 "also keep the wire field around every frame time (render.fps) in frames.bin, for render --from and "

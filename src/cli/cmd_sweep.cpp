@@ -169,25 +169,27 @@ int sweep(const SweepArgs& a) {
     return 0;
   }
   int failed = 0;
-  write_dir_atomically(a.out_dir, [&](const std::string& dir) {
-    Progress bar(a.quiet, "sweep");
-    StudyRun run;
-    run.jobs = jobs;
-    run.case_reports = !a.no_case_reports;
-    run.case_timeout_s = given_timeout >= 0 ? given_timeout : default_case_timeout_s(st);
-    run.progress = [&](int done, int bad, int total) {
-      failed = bad;
-      bar(static_cast<double>(done) / total,
-          std::to_string(done) + "/" + std::to_string(total) + " cases" +
-              (bad ? ", " + std::to_string(bad) + " failed," : ","));
-    };
-    const auto results = run_study(st, cases, dir, run);
-    const auto header = results_header(st);
-    const auto rows = result_rows(st, cases, results);
-    write_text_file(dir + "/results.csv", results_csv(header, rows));
-    write_text_file(dir + "/study.toml", study_toml(st, static_cast<int>(all.size()), shard, shards));
-    write_study_report(dir, st, header, rows);
-  }, inputs);
+  write_dir_atomically(
+      a.out_dir,
+      [&](const std::string& dir) {
+        Progress bar(a.quiet, "sweep");
+        StudyRun run;
+        run.jobs = jobs;
+        run.case_reports = !a.no_case_reports;
+        run.case_timeout_s = given_timeout >= 0 ? given_timeout : default_case_timeout_s(st);
+        run.progress = [&](int done, int bad, int total) {
+          failed = bad;
+          bar(static_cast<double>(done) / total, std::to_string(done) + "/" + std::to_string(total) + " cases" +
+                                                     (bad ? ", " + std::to_string(bad) + " failed," : ","));
+        };
+        const auto results = run_study(st, cases, dir, run);
+        const auto header = results_header(st);
+        const auto rows = result_rows(st, cases, results);
+        write_text_file(dir + "/results.csv", results_csv(header, rows));
+        write_text_file(dir + "/study.toml", study_toml(st, static_cast<int>(all.size()), shard, shards));
+        write_study_report(dir, st, header, rows);
+      },
+      inputs);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!a.quiet)
     std::printf("%zu cases (%d failed) in %.1f s: %.1f cases per minute; wrote %s/{results.csv,index.html}\n",
@@ -203,19 +205,22 @@ int merge(const MergeArgs& a) {
   const std::vector<std::string>& header = m.header;
   const std::vector<ResultRow>& rows = m.rows;
   const int total = m.case_count;
-  write_dir_atomically(a.out_dir, [&](const std::string& dir) {
-    write_text_file(dir + "/results.csv", results_csv(header, rows));
-    write_text_file(dir + "/study.toml", study_toml(st, total, 1, 1));
-    // each case's report from the share it belongs to (a stray folder in a share is left behind)
-    for (const auto& r : rows) {
-      const std::string name = case_folder(r.index);
-      const fs::path from = fs::path(m.share_dirs[static_cast<std::size_t>(r.index) % m.share_dirs.size()]) / name;
-      if (!fs::is_directory(fs::symlink_status(from))) continue;
-      fs::create_directories(fs::path(dir) / "cases");
-      fs::copy(from, fs::path(dir) / name, fs::copy_options::recursive | fs::copy_options::copy_symlinks);
-    }
-    write_study_report(dir, st, header, rows);
-  }, a.dirs);
+  write_dir_atomically(
+      a.out_dir,
+      [&](const std::string& dir) {
+        write_text_file(dir + "/results.csv", results_csv(header, rows));
+        write_text_file(dir + "/study.toml", study_toml(st, total, 1, 1));
+        // each case's report from the share it belongs to (a stray folder in a share is left behind)
+        for (const auto& r : rows) {
+          const std::string name = case_folder(r.index);
+          const fs::path from = fs::path(m.share_dirs[static_cast<std::size_t>(r.index) % m.share_dirs.size()]) / name;
+          if (!fs::is_directory(fs::symlink_status(from))) continue;
+          fs::create_directories(fs::path(dir) / "cases");
+          fs::copy(from, fs::path(dir) / name, fs::copy_options::recursive | fs::copy_options::copy_symlinks);
+        }
+        write_study_report(dir, st, header, rows);
+      },
+      a.dirs);
   if (!a.quiet) std::printf("merged %zu shares, %d cases into %s\n", a.dirs.size(), total, a.out_dir.c_str());
   return 0;
 }

@@ -4,9 +4,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <cstdio>
 #include <iostream>
 
 #include "wirewave/error.h"
@@ -84,7 +84,8 @@ CompletedRun run_scene(const SceneArgs& args, const std::string& label, bool fra
   const std::vector<long> steps = kept_field_steps(r.model, frames);
   {
     Progress bar(args.quiet, label);  // ends its line before anything else is printed
-    r.rec = simulate(r.model, [&](double f) { bar(f); }, steps);
+    r.rec = simulate(
+        r.model, [&](double f) { bar(f); }, steps);
   }
   r.eval = evaluate(r.model, r.rec);
   return r;

@@ -117,9 +117,9 @@ std::string metrics_json(const Model& m, const Recording& rec, const Metrics& mt
   const auto& w = m.waves();
   std::ostringstream o;
   o << "{\n  \"schema_version\": 1,\n  \"scene\": " << json_string(m.scene().name) << ",\n";
-  o << "  \"run\": {\"model\": " << json_string(name_of(m.scene().run.model)) << ", \"speed_kmh\": " << num(m.scene().run.speed_kmh)
-    << ", \"simulated_time_s\": " << num(m.duration_s()) << ", \"wall_time_s\": " << num(rec.wall_time_s)
-    << ", \"steps\": " << rec.steps << ", \"dofs\": " << m.dofs()
+  o << "  \"run\": {\"model\": " << json_string(name_of(m.scene().run.model))
+    << ", \"speed_kmh\": " << num(m.scene().run.speed_kmh) << ", \"simulated_time_s\": " << num(m.duration_s())
+    << ", \"wall_time_s\": " << num(rec.wall_time_s) << ", \"steps\": " << rec.steps << ", \"dofs\": " << m.dofs()
     << ",\n          \"integrator\": " << json_string(integrator_name(m.integrator()))
     << ", \"time_step_s\": " << num(m.time_step_s()) << ", \"sample_interval_s\": " << num(m.sample_interval_s())
     << ", \"window_start_m\": " << num(m.scene().analysis.window_start_m)
@@ -138,8 +138,7 @@ std::string metrics_json(const Model& m, const Recording& rec, const Metrics& mt
     const auto& p = mt.pantographs[i];
     o << "    {\"name\": " << json_string(p.name);
     for (const auto& st : pantograph_statistics()) o << ", \"" << st.name << "\": " << num(st.value(p));
-    o << "}"
-      << (i + 1 < mt.pantographs.size() ? "," : "") << "\n";
+    o << "}" << (i + 1 < mt.pantographs.size() ? "," : "") << "\n";
   }
   o << "  ]\n}\n";
   return o.str();
@@ -235,9 +234,10 @@ std::string frames_bin(const Recording& rec) {
 std::string run_toml(const Model& m, const Recording& rec) {
   std::ostringstream o;
   o << "# What made this folder; `wirewave report --from` and `render --from` read it back.\n[run]\nwirewave = "
-    << json_string(version()) << "\ncommit = " << json_string(git_commit()) << "\nmodel = " << json_string(name_of(m.scene().run.model))
-    << "\nsteps = " << rec.steps << "\nwall_time_s = " << num(rec.wall_time_s)
-    << "\nmin_dropper_force_N = " << num(rec.min_dropper_force_N) << "\n\n# every resolved scene value\n[scene]\n";
+    << json_string(version()) << "\ncommit = " << json_string(git_commit())
+    << "\nmodel = " << json_string(name_of(m.scene().run.model)) << "\nsteps = " << rec.steps
+    << "\nwall_time_s = " << num(rec.wall_time_s) << "\nmin_dropper_force_N = " << num(rec.min_dropper_force_N)
+    << "\n\n# every resolved scene value\n[scene]\n";
   for (const auto& [key, value] : m.scene().value_text) o << json_string(key) << " = " << json_string(value) << "\n";
   return o.str();
 }

@@ -70,9 +70,9 @@ bool is_within(const fs::path& inner, const fs::path& outer) {
 
 // one entry of a folder as the manifest records it
 struct Entry {
-  char kind = 'f';             // 'f' file, 'd' folder, 'l' symbolic link or other
-  unsigned long long size = 0;  // bytes (files)
-  long long mtime_ns = 0;       // modification time (files)
+  char kind = 'f';               // 'f' file, 'd' folder, 'l' symbolic link or other
+  unsigned long long size = 0;   // bytes (files)
+  long long mtime_ns = 0;        // modification time (files)
   unsigned long long inode = 0;  // files: a copy or `sed -i` makes a new one
   long long ctime_ns = 0;        // files: status change time, which no user can set back
   bool operator==(const Entry& o) const {
@@ -140,10 +140,12 @@ void check_existing(const fs::path& target, const std::string& option) {
   Entry self;
   if (!lstat_entry(target, self)) return;  // nothing there yet
   if (self.kind == 'l')
-    throw refused(option, shown(target) + " is a symbolic link or a special file: wirewave writes only real folders "
-                                          "(give the folder it points to, or a new folder)");
+    throw refused(option, shown(target) +
+                              " is a symbolic link or a special file: wirewave writes only real folders "
+                              "(give the folder it points to, or a new folder)");
   if (self.kind == 'f')
-    throw refused(option, shown(target) + " is a file, not a folder: wirewave never replaces it (give a new folder name)");
+    throw refused(option,
+                  shown(target) + " is a file, not a folder: wirewave never replaces it (give a new folder name)");
   std::error_code ec;
   if (::access(target.c_str(), R_OK | W_OK | X_OK) != 0 || fs::is_empty(target, ec) || ec) {
     if (::access(target.c_str(), R_OK | W_OK | X_OK) != 0 || ec)
@@ -154,7 +156,8 @@ void check_existing(const fs::path& target, const std::string& option) {
   std::map<std::string, Entry> wrote;
   if (!read_manifest(target, wrote))
     throw refused(option, shown(target) + " exists and was not written by wirewave (it has no readable " +
-                              kManifestName + "): wirewave replaces only its own output folders (give a new or "
+                              kManifestName +
+                              "): wirewave replaces only its own output folders (give a new or "
                               "empty folder)");
   std::vector<std::string> foreign, changed, locked;
   for (const auto& [path, e] : list_entries(target)) {
@@ -222,7 +225,9 @@ fs::path target_of(const std::string& dir) {
 class FolderLock {
  public:
   explicit FolderLock(const fs::path& dir) : fd_(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
-    if (fd_ < 0) throw fs::filesystem_error("cannot open the folder to lock it", dir, std::error_code(errno, std::generic_category()));
+    if (fd_ < 0)
+      throw fs::filesystem_error("cannot open the folder to lock it", dir,
+                                 std::error_code(errno, std::generic_category()));
     while (::flock(fd_, LOCK_EX) != 0) {
       if (errno != EINTR) break;
       check_interrupt();
@@ -274,8 +279,9 @@ void check_output_dir(const std::string& dir, const std::vector<std::string>& in
   // names the file system takes, with room for the hidden sibling ".NAME.wirewave-tmp-PID"
   if (dir.size() > 3000) throw refused(option, "a path of " + std::to_string(dir.size()) + " bytes (at most 3000)");
   if (fs::path(dir).lexically_normal().filename().string().size() > 200)
-    throw refused(option, "a folder name longer than 200 bytes (wirewave writes beside it under a longer "
-                          "hidden name, and names end at 255 bytes)");
+    throw refused(option,
+                  "a folder name longer than 200 bytes (wirewave writes beside it under a longer "
+                  "hidden name, and names end at 255 bytes)");
   std::error_code ec;
   const fs::path target = target_of(dir);
   const fs::path real = resolved(target);
@@ -283,11 +289,13 @@ void check_output_dir(const std::string& dir, const std::vector<std::string>& in
     throw refused(option, shown(dir) + " is the root folder: wirewave never replaces it (give a new folder)");
   // the working folder, the home folder and the inputs are never inside what gets replaced
   if (is_within(resolved(fs::current_path()), real))
-    throw refused(option, shown(dir) + " is the working folder or a parent of it: wirewave never replaces it "
-                                       "(give a new subfolder, e.g. -o out)");
+    throw refused(option, shown(dir) +
+                              " is the working folder or a parent of it: wirewave never replaces it "
+                              "(give a new subfolder, e.g. -o out)");
   if (const char* home = std::getenv("HOME"); home && *home && is_within(resolved(home), real))
-    throw refused(option, shown(dir) + " is the home folder or a parent of it: wirewave never replaces it "
-                                       "(give a new subfolder)");
+    throw refused(option, shown(dir) +
+                              " is the home folder or a parent of it: wirewave never replaces it "
+                              "(give a new subfolder)");
   // a file or link is named as such before it is named as an input
   if (Entry self; lstat_entry(target, self) && self.kind != 'd') check_existing(target, option);
   for (const auto& in : inputs)
@@ -344,7 +352,9 @@ void write_dir_atomically(const std::string& dir, const std::function<void(const
       std::ofstream m(tmp / kManifestName, std::ios::binary);
       m << manifest_text(list_entries(tmp));
       m.close();
-      if (!m) throw fs::filesystem_error("cannot write the manifest", tmp / kManifestName, std::make_error_code(std::errc::io_error));
+      if (!m)
+        throw fs::filesystem_error("cannot write the manifest", tmp / kManifestName,
+                                   std::make_error_code(std::errc::io_error));
     }
     // swap under the parent's lock: the old folder aside, the new one in, the old one removed
     bool had = false;

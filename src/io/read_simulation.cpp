@@ -316,7 +316,8 @@ SimulationFiles read_simulation_files(const std::string& dir, const Model& m) {
   rec.steps = steps.value_or(-1L);
   if (rec.steps != m.steps())
     fail(run_path, steps ? static_cast<int>(steps.node()->source().begin.line) : 0, steps ? 1 : 0, "run.steps",
-         std::to_string(rec.steps) + ", the scene's run takes " + std::to_string(m.steps()) + " steps (" + kRemake + ")");
+         std::to_string(rec.steps) + ", the scene's run takes " + std::to_string(m.steps()) + " steps (" + kRemake +
+             ")");
   // the run facts shown in the report: finite numbers
   auto fact = [&](const char* key) {
     const toml::node_view<toml::node> v = run["run"][key];

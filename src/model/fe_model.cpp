@@ -8,9 +8,9 @@
 #include <unordered_map>
 
 #include "../linalg/block_tridiag.h"
-#include "wirewave/catenary_model.h"
 #include "fe_catenary.h"
 #include "fe_stepper.h"
+#include "wirewave/catenary_model.h"
 #include "wirewave/error.h"
 
 namespace wirewave {
@@ -108,7 +108,7 @@ void solve_sparse(Cache& cache, const SparseVector& c, Column& out) {
 struct Term {
   bool contact;
   int id;              // pantograph or dropper index
-  SparseVector c;            // where it acts
+  SparseVector c;      // where it acts
   Column Z;            // K^-1 c, with its range
   bool valid = false;  // Z belongs to c
 };
@@ -242,8 +242,8 @@ struct FeScratch : StepBuffers {
   CoupledSolve<Cache> coupled;
   std::vector<double> u_free, u_new, r, w;
   std::vector<SparseVector> shapes, lumped_shapes;  // contact shapes at t_{k+1}: all, lumped ones
-  std::vector<double> heights, lumped_heights;     // static wire heights there [m]
-  SparseForces loads;                              // constant forces at t_{k+1}
+  std::vector<double> heights, lumped_heights;      // static wire heights there [m]
+  SparseForces loads;                               // constant forces at t_{k+1}
 };
 
 template <int B>
@@ -269,7 +269,8 @@ class FeModel final : public CatenaryModel {
     line.station_x_m = fe_->mesh().x_m;
     line.contact_height_m = fe_->contact_height_m();
     line.form_found = true;
-    for (const auto& d : fe_->droppers()) line.droppers.push_back({d.span, d.position_m, d.length_m, d.static_tension_N});
+    for (const auto& d : fe_->droppers())
+      line.droppers.push_back({d.span, d.position_m, d.length_m, d.static_tension_N});
   }
 
   std::unique_ptr<StepBuffers> make_scratch(const Model& m) const override {

@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
+#include "../linalg/block_tridiag.h"
 #include "fe_catenary.h"
 #include "wirewave/state.h"
-#include "../linalg/block_tridiag.h"
 
 namespace wirewave {
 

@@ -26,7 +26,6 @@ void CatenaryModel::solve_contacts(const Model&, State&, const std::vector<HeadP
   throw std::logic_error(std::string(name()) + ": solve_contacts() is for models that solve the contacts jointly");
 }
 
-
 Model build_model(const SceneDesc& scene, const RunBudget& budget) {
   // one validated path: a scene from the loader, unchanged since
   if (!is_finished(scene))
@@ -55,8 +54,7 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
   const auto& mesh = m.statics_->mesh();
   for (std::size_t j = 1; j + 1 < mesh.support_station.size(); ++j) {
     const double x = mesh.x_m[mesh.support_station[j]];
-    if (scene.analysis.in_window(x))
-      m.window_supports_.push_back(mesh.support_station[j]);
+    if (scene.analysis.in_window(x)) m.window_supports_.push_back(mesh.support_station[j]);
   }
   // the catenary model, and what it knows of the line
   std::vector<double> window_x;
@@ -94,7 +92,8 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
     return o.str();
   };
   // the model's own limit (the string's highest mode, stiffened by a dropper or the contact spring)
-  m.stability_limit_s_ = std::min(m.stability_limit_s_, m.catenary_->explicit_step_limit_s(scene.contact_stiffness_N_m));
+  m.stability_limit_s_ =
+      std::min(m.stability_limit_s_, m.catenary_->explicit_step_limit_s(scene.contact_stiffness_N_m));
   if (!fe && m.integrator_ == IntegratorKind::CentralDifference && m.time_step_s_ >= m.stability_limit_s_)
     problems.push_back({location_of(scene, "run.time_step_s"), "run.time_step_s",
                         fmt(m.time_step_s_) + " s is not below the central-difference stability limit 2/omega_max = " +
@@ -109,19 +108,19 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
     if (p.kind == PantographKind::ConstantForce || p.masses_kg.empty()) continue;
     const double period_s = 2 * M_PI * std::sqrt(p.masses_kg[0] / scene.contact_stiffness_N_m);
     const double per_period = period_s / m.time_step_s_;
-    const std::string what = "the head of " + p.name + " (m1 = " + fmt(p.masses_kg[0]) + " kg) on the contact spring (" +
-                             fmt(scene.contact_stiffness_N_m) + " N/m) has a period of " + fmt(period_s) + " s, " +
-                             fmt(per_period) + " time steps of " + fmt(m.time_step_s_) + " s";
+    const std::string what = "the head of " + p.name + " (m1 = " + fmt(p.masses_kg[0]) +
+                             " kg) on the contact spring (" + fmt(scene.contact_stiffness_N_m) +
+                             " N/m) has a period of " + fmt(period_s) + " s, " + fmt(per_period) + " time steps of " +
+                             fmt(m.time_step_s_) + " s";
     if (per_period < kMinStepsPerContactPeriod)
       problems.push_back({location_of(scene, "contact.stiffness_N_m"), "contact.stiffness_N_m",
                           what + ": at least " + fmt(kMinStepsPerContactPeriod) +
                               " are needed to follow the contact (a softer contact spring, or run.time_step_s <= " +
                               fmt(period_s / kMinStepsPerContactPeriod) + " s)"});
     else if (per_period < 2 * kMinStepsPerContactPeriod)
-      m.warnings_.push_back("contact.stiffness_N_m: " + what + "; fewer than " +
-                           fmt(2 * kMinStepsPerContactPeriod) +
-                           " per period distort the contact force (run.time_step_s <= " +
-                           fmt(period_s / (2 * kMinStepsPerContactPeriod)) + " s would not)");
+      m.warnings_.push_back("contact.stiffness_N_m: " + what + "; fewer than " + fmt(2 * kMinStepsPerContactPeriod) +
+                            " per period distort the contact force (run.time_step_s <= " +
+                            fmt(period_s / (2 * kMinStepsPerContactPeriod)) + " s would not)");
   }
 
   // time stepping: positions are start + v t_k, t_k = k dt, never accumulated

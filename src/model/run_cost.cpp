@@ -16,15 +16,14 @@ namespace {
 // the default scene measures on this project's 2-core CI machine (fe 8.8e-9 s, string_modal
 // 7e-9 s per unknown and step; stiffness 3.3e-6 s per step). A core shared with other work can
 // be slower still (fe 4.3e-8 s measured during a CI build): a guard against hours, not a forecast
-constexpr double kFeStep_s = 2.5e-8;      // per unknown and step
-constexpr double kStringStep_s = 2.0e-8;  // per mode and step
+constexpr double kFeStep_s = 2.5e-8;       // per unknown and step
+constexpr double kStringStep_s = 2.0e-8;   // per mode and step
 constexpr double kStiffnessStep_s = 1e-5;  // per pantograph and step
 // bytes held per unknown by the solvers (block-tridiagonal matrices, factors, work vectors;
 // the string model's mode-shape and grouped-sine tables), generous
 constexpr double kFeBytes = 600, kStringBytes = 4000, kStaticBytes = 400;
 // the program itself with its libraries (OSMesa and LLVM, Cairo): 69 MB resident on the default scene
 constexpr double kProgramBytes = 80e6;
-
 
 // the key a cost comes from, for the message's location: the first of these set by --set (the
 // change just made), else the speed
@@ -45,11 +44,21 @@ std::string count_text(double x) {
 std::string cost_text(double v, bool bytes) {
   char b[48];
   if (bytes)
-    std::snprintf(b, sizeof b, v >= 1e9 ? "%.3g GB" : v >= 1e6 ? "%.3g MB" : "%.3g kB",
-                  v >= 1e9 ? v / 1e9 : v >= 1e6 ? v / 1e6 : v / 1e3);
+    std::snprintf(b, sizeof b,
+                  v >= 1e9   ? "%.3g GB"
+                  : v >= 1e6 ? "%.3g MB"
+                             : "%.3g kB",
+                  v >= 1e9   ? v / 1e9
+                  : v >= 1e6 ? v / 1e6
+                             : v / 1e3);
   else
-    std::snprintf(b, sizeof b, v >= 3600 ? "%.3g h" : v >= 120 ? "%.3g min" : "%.2g s",
-                  v >= 3600 ? v / 3600 : v >= 120 ? v / 60 : v);
+    std::snprintf(b, sizeof b,
+                  v >= 3600  ? "%.3g h"
+                  : v >= 120 ? "%.3g min"
+                             : "%.2g s",
+                  v >= 3600  ? v / 3600
+                  : v >= 120 ? v / 60
+                             : v);
   return b;
 }
 
@@ -120,9 +129,11 @@ void check_run_cost(const SceneDesc& s, const RunBudget& budget, std::vector<Sce
   const std::string lift = "; lift the budget with --no-budget to run it anyway";
   if (!(c.cpu_s <= budget.cpu_s))
     problem(key, "the run would need about " + cost_text(c.cpu_s, false) + " of computing (" + count_text(c.steps) +
-                     " steps x " + count_text(c.unknowns) + " unknowns, " + std::string(name_of(s.run.model)) + " model; budget " +
-                     cost_text(budget.cpu_s, false) + "): shorten it (a larger time step or element, fewer spans, "
-                     "a shorter run)" + lift);
+                     " steps x " + count_text(c.unknowns) + " unknowns, " + std::string(name_of(s.run.model)) +
+                     " model; budget " + cost_text(budget.cpu_s, false) +
+                     "): shorten it (a larger time step or element, fewer spans, "
+                     "a shorter run)" +
+                     lift);
   if (!(c.memory_bytes <= budget.memory_bytes))
     problem(key, "the run would need about " + cost_text(c.memory_bytes, true) + " of memory (" +
                      count_text(c.samples) + " samples, " + count_text(c.unknowns) + " unknowns; budget " +

@@ -99,7 +99,8 @@ class StiffnessModel final : public CatenaryModel {
       const double a = (x - xs[r - 1]) / (xs[r] - xs[r - 1]);
       const auto g0 = statics_->influence_line(static_cast<int>(r - 1));
       const auto g1 = statics_->influence_line(static_cast<int>(r));
-      for (std::size_t j = 0; j < xs.size(); ++j) w.contact_m[j] += s.contact_force_N[i] * ((1 - a) * g0[j] + a * g1[j]);
+      for (std::size_t j = 0; j < xs.size(); ++j)
+        w.contact_m[j] += s.contact_force_N[i] * ((1 - a) * g0[j] + a * g1[j]);
     }
   }
 

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <memory>
 
-#include "wirewave/catenary_model.h"
 #include "sine_points.h"
 #include "string_modal.h"
 #include "wide_loops.h"
+#include "wirewave/catenary_model.h"
 
 namespace wirewave {
 
@@ -76,7 +76,7 @@ struct ModalCoefficients {
 // what a step keeps to save work: the heads' mode shapes and the wire under them at one step,
 // modal force accumulators, point values
 struct StringScratch : StepBuffers {
-  long heads_step = -1;                         // the step the head values below belong to
+  long heads_step = -1;                          // the step the head values below belong to
   std::vector<std::vector<double>> point_shape;  // per head: sin(k pi x / L)
   std::vector<double> wire_under_head, wire_at_point;
   std::vector<double> f_contact, f_messenger;  // modal forces of the step
@@ -93,7 +93,8 @@ class StringModalModel final : public CatenaryModel {
         points_(make_points(scene, window_x_m)),
         contact_(sm_.contact, dt),
         messenger_(sm_.messenger, dt) {
-    for (const auto& p : scene.pantographs) head_spread_.push_back(string_mode_spread(sm_.contact.length_m, N_, p.head_width_m));
+    for (const auto& p : scene.pantographs)
+      head_spread_.push_back(string_mode_spread(sm_.contact.length_m, N_, p.head_width_m));
   }
 
   const char* name() const override { return "string_modal"; }
@@ -174,7 +175,8 @@ class StringModalModel final : public CatenaryModel {
     double* q_c = s.wire.data();
     double* q_m = s.wire.data() + N_;
     for (std::size_t i = 0; i < n_pan; ++i)
-      add_head_force(forces[i], w.point_shape[i].data(), head_spread_[i].data(), w.f_contact.size(), w.f_contact.data());
+      add_head_force(forces[i], w.point_shape[i].data(), head_spread_[i].data(), w.f_contact.size(),
+                     w.f_contact.data());
     // droppers: tension change k (w_messenger - w_contact); a slack dropper carries nothing
     if (nd) {
       std::vector<double>& dn = s.dropper_force_change_N;
@@ -260,7 +262,7 @@ class StringModalModel final : public CatenaryModel {
   std::shared_ptr<const StaticCatenary> statics_;
   int N_;
   std::shared_ptr<const Points> points_;
-  ModalCoefficients contact_, messenger_;        // eq. (13) per mode, each string
+  ModalCoefficients contact_, messenger_;         // eq. (13) per mode, each string
   std::vector<std::vector<double>> head_spread_;  // per pantograph: the l_F spread per mode
 
   std::shared_ptr<const Points> make_points(const SceneDesc& scene, const std::vector<double>& window_x_m) const {
@@ -271,9 +273,9 @@ class StringModalModel final : public CatenaryModel {
       for (const auto& p : list) x.push_back(p.x_m);
       return SinePoints(x, L, N_, spans, weights);
     };
-    return std::make_shared<const Points>(Points{points(sm_.droppers, sm_.dropper_spread), points(sm_.steady_arms, {}),
-                                                 points(sm_.messenger_supports, {}), SinePoints(window_x_m, L, N_, spans),
-                                                 SinePoints(statics_->mesh().x_m, L, N_, spans)});
+    return std::make_shared<const Points>(Points{
+        points(sm_.droppers, sm_.dropper_spread), points(sm_.steady_arms, {}), points(sm_.messenger_supports, {}),
+        SinePoints(window_x_m, L, N_, spans), SinePoints(statics_->mesh().x_m, L, N_, spans)});
   }
 
   // the contact: the wire's modal height under the head, the left-out modes' compliance in
@@ -302,8 +304,8 @@ class StringModalModel final : public CatenaryModel {
   }
 
   // springs to ground at `at` on one string: force -k u, projected back onto its modes
-  void ground_springs(const SinePoints& at, const std::vector<StringModal::Spring>& springs, const double* q,
-                      double* f, StringScratch& w) const {
+  void ground_springs(const SinePoints& at, const std::vector<StringModal::Spring>& springs, const double* q, double* f,
+                      StringScratch& w) const {
     if (springs.empty()) return;
     at.evaluate(q, w.spring_u.data());
     for (std::size_t j = 0; j < springs.size(); ++j) w.spring_u[j] *= -springs[j].stiffness_N_m;

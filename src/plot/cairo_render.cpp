@@ -144,7 +144,8 @@ void draw_tornado(const Figure& f, cairo_t* cr) {
   const SpanLayout l = layout_spans(f);
   const double font = std::max(11.0, f.height_px / 36.0);
   begin_figure(f, cr, font, 0, f.width_px);
-  x_grid(cr, l.x, [&](double v) { return l.px(v); }, l.top, l.bottom, font);
+  x_grid(
+      cr, l.x, [&](double v) { return l.px(v); }, l.top, l.bottom, font);
   text(cr, f.x.label, (l.left + l.right) / 2, f.height_px - 0.4 * font, 0.5, 1.0);
   const double bar = std::min(0.6 * l.row_height, 2.2 * font);
   for (std::size_t r = 0; r < f.spans.size(); ++r) {
@@ -156,7 +157,8 @@ void draw_tornado(const Figure& f, cairo_t* cr) {
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
     text(cr, s.label, l.left - 0.6 * font, y, 1.0, 0.5);
   }
-  dashed_marks(cr, f.marks_x, [&](double v) { return l.px(v); }, l.top, l.bottom, font);
+  dashed_marks(
+      cr, f.marks_x, [&](double v) { return l.px(v); }, l.top, l.bottom, font);
 }
 
 void draw(const Figure& f, cairo_t* cr) {
@@ -167,7 +169,8 @@ void draw(const Figure& f, cairo_t* cr) {
   const auto& palette = figure_palette();
   begin_figure(f, cr, font, l.left, l.right);
   // grid and tick labels
-  x_grid(cr, l.x, [&](double v) { return l.px_x(v); }, l.top, l.bottom, font);
+  x_grid(
+      cr, l.x, [&](double v) { return l.px_x(v); }, l.top, l.bottom, font);
   cairo_set_line_width(cr, 1.0);
   for (double v : l.y_left.values) {
     const double py = std::round(l.px_y(v)) + 0.5;
@@ -195,7 +198,8 @@ void draw(const Figure& f, cairo_t* cr) {
   cairo_save(cr);
   cairo_rectangle(cr, l.left, l.top, l.right - l.left, l.bottom - l.top);
   cairo_clip(cr);
-  dashed_marks(cr, f.marks_x, [&](double v) { return l.px_x(v); }, l.top, l.bottom, font, f.mark_labels);
+  dashed_marks(
+      cr, f.marks_x, [&](double v) { return l.px_x(v); }, l.top, l.bottom, font, f.mark_labels);
   int next = 0;
   std::vector<unsigned> colors;
   for (const auto& s : f.series) {
@@ -300,7 +304,8 @@ std::string figure_svg(const Figure& f) {
   cairo_surface_finish(surface);
   const cairo_status_t st = cairo_surface_status(surface);
   cairo_surface_destroy(surface);
-  if (st != CAIRO_STATUS_SUCCESS) throw std::runtime_error(std::string("cannot draw a figure: ") + cairo_status_to_string(st));
+  if (st != CAIRO_STATUS_SUCCESS)
+    throw std::runtime_error(std::string("cannot draw a figure: ") + cairo_status_to_string(st));
   return bytes;
 }
 

@@ -32,7 +32,6 @@ std::vector<NamedFigure> overlaid_force_figures(const Model& m, const std::vecto
   return out;
 }
 
-
 std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec, const Evaluation& eval) {
   const std::vector<std::vector<double>>& filtered = eval.filtered;
   const Metrics& mt = eval.metrics;

@@ -13,9 +13,9 @@ Recorder::Recorder(const Model& m, std::vector<long> field_steps) : m_(m), field
   // the contract at the boundary: sorted, unique, within 0..steps
   std::sort(field_steps_.begin(), field_steps_.end());
   field_steps_.erase(std::unique(field_steps_.begin(), field_steps_.end()), field_steps_.end());
-  field_steps_.erase(std::remove_if(field_steps_.begin(), field_steps_.end(),
-                                    [&](long k) { return k < 0 || k > m.steps(); }),
-                     field_steps_.end());
+  field_steps_.erase(
+      std::remove_if(field_steps_.begin(), field_steps_.end(), [&](long k) { return k < 0 || k > m.steps(); }),
+      field_steps_.end());
   const CatenaryModel& cat = m.catenary();
   const std::size_t n_samples = static_cast<std::size_t>(m.steps() / m.record_every()) + 1;
   rec_.pantographs.resize(m.pantographs().size());
@@ -26,7 +26,8 @@ Recorder::Recorder(const Model& m, std::vector<long> field_steps) : m_(m), field
     p.head_displacement_m.reserve(n_samples);
     p.wire_uplift_m.reserve(n_samples);
   }
-  for (int station : m.window_supports()) rec_.support_x_m.push_back(cat.field_x_m()[static_cast<std::size_t>(station)]);
+  for (int station : m.window_supports())
+    rec_.support_x_m.push_back(cat.field_x_m()[static_cast<std::size_t>(station)]);
   rec_.support_uplift_m.assign(rec_.support_x_m.size(), {});
   for (auto& u : rec_.support_uplift_m) u.reserve(n_samples);
   rec_.field_x_m = cat.field_x_m();

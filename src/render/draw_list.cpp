@@ -100,8 +100,8 @@ struct Canvas {
     const int n = 16;
     for (int i = 0; i < n; ++i) {
       const double a0 = 2 * M_PI * i / n, a1 = 2 * M_PI * (i + 1) / n;
-      tri(c, {c.x + r * std::cos(a0), c.y + r * std::sin(a0), c.z}, {c.x + r * std::cos(a1), c.y + r * std::sin(a1), c.z},
-          rgb);
+      tri(c, {c.x + r * std::cos(a0), c.y + r * std::sin(a0), c.z},
+          {c.x + r * std::cos(a1), c.y + r * std::sin(a1), c.z}, rgb);
     }
   }
 };
@@ -122,7 +122,8 @@ std::uint32_t dropper_colour(double force, double static_force, bool known) {
   if (!known || static_force <= 0) return col::kDropperStatic;
   if (force <= 0) return col::kDropperSlack;
   const double r = force / static_force;
-  return r < 1 ? lerp_rgb(col::kDropperLow, col::kDropperStatic, r) : lerp_rgb(col::kDropperStatic, col::kDropperHigh, r - 1);
+  return r < 1 ? lerp_rgb(col::kDropperLow, col::kDropperStatic, r)
+               : lerp_rgb(col::kDropperStatic, col::kDropperHigh, r - 1);
 }
 
 double value_or_zero(const std::vector<double>& v, std::size_t i) { return i < v.size() ? v[i] : 0.0; }
@@ -212,7 +213,8 @@ DrawList build_draw_list(const LineGeometry& g, const FrameState& st, const Rend
     const double x0 = cam.eye[0] + 1.0;
     cv.quad(cam.project(x0, -40, z_rail, 1), cam.project(x_hi, -40, z_rail, 1), cam.project(x_hi, 40, z_rail, 1),
             cam.project(x0, 40, z_rail, 1), col::kGround);
-    for (double y : {-0.72, 0.72}) cv.segment(cam.project(x0, y, z_rail, 0.9), cam.project(x_hi, y, z_rail, 0.9), 2.0, col::kMast);
+    for (double y : {-0.72, 0.72})
+      cv.segment(cam.project(x0, y, z_rail, 0.9), cam.project(x_hi, y, z_rail, 0.9), 2.0, col::kMast);
   }
   for (double xs : g.support_x_m) {
     if (xs < x_lo - 5 || xs > x_hi + 5) continue;
@@ -255,8 +257,9 @@ DrawList build_draw_list(const LineGeometry& g, const FrameState& st, const Rend
     if (dr.x_m < x_lo || dr.x_m > x_hi) continue;
     const std::size_t i = static_cast<std::size_t>(dr.station);
     const double zc = g.contact_z_m[i] + e * value_or_zero(st.contact_m, i);
-    const double zu = dr.on_stitch && !std::isnan(g.stitch_z_m[i]) ? g.stitch_z_m[i] + e * value_or_zero(st.stitch_m, i)
-                                                                    : g.messenger_z_m[i] + e * value_or_zero(st.messenger_m, i);
+    const double zu = dr.on_stitch && !std::isnan(g.stitch_z_m[i])
+                          ? g.stitch_z_m[i] + e * value_or_zero(st.stitch_m, i)
+                          : g.messenger_z_m[i] + e * value_or_zero(st.messenger_m, i);
     const double f = forces ? st.dropper_force_N[d] : dr.static_tension_N;
     const bool slack = forces && dr.static_tension_N > 0 && f <= 0;
     const Px a = cam.project(dr.x_m, lateral(dr.x_m), zc, 0.45), b = cam.project(dr.x_m, lateral(dr.x_m), zu, 0.45);
@@ -273,7 +276,8 @@ DrawList build_draw_list(const LineGeometry& g, const FrameState& st, const Rend
   if (side) {
     const double y_roof = cam.project(0, 0, z_roof, 0).y;
     double x_first = lead, x_last = lead;
-    for (const auto& p : st.pantographs) x_first = std::min(x_first, p.position_m), x_last = std::max(x_last, p.position_m);
+    for (const auto& p : st.pantographs)
+      x_first = std::min(x_first, p.position_m), x_last = std::max(x_last, p.position_m);
     const double left = std::max(0.0, cam.project(x_first - 60.0, 0, 0, 0).x);  // the train behind
     const double right = std::min(W, cam.project(x_last + 12.0, 0, 0, 0).x);
     if (right > left) cv.rect(left, y_roof, right, cam.project(0, 0, z_roof - 0.35, 0).y, 0.3, col::kRoof);
@@ -288,8 +292,8 @@ DrawList build_draw_list(const LineGeometry& g, const FrameState& st, const Rend
             cam.project(x1, -1.45, z_rail + 1.0, 0.02), cam.project(x0, -1.45, z_rail + 1.0, 0.02), col::kFrame);
   }
   for (const auto& p : st.pantographs) {
-    const std::size_t r = static_cast<std::size_t>(std::upper_bound(g.x_m.begin(), g.x_m.end(), p.position_m) -
-                                                   g.x_m.begin());
+    const std::size_t r =
+        static_cast<std::size_t>(std::upper_bound(g.x_m.begin(), g.x_m.end(), p.position_m) - g.x_m.begin());
     const std::size_t i0 = std::min(n - 1, r == 0 ? 0 : r - 1), i1 = std::min(n - 1, r);
     const double a = i1 > i0 ? (p.position_m - g.x_m[i0]) / (g.x_m[i1] - g.x_m[i0]) : 0.0;
     const double z_static = (1 - a) * g.contact_z_m[i0] + a * g.contact_z_m[i1];
@@ -314,7 +318,8 @@ DrawList build_draw_list(const LineGeometry& g, const FrameState& st, const Rend
     } else {
       const double hw = 0.95, hh = 0.05;
       cv.quad(cam.project(p.position_m, -hw, z_head - hh, 0), cam.project(p.position_m, hw, z_head - hh, 0),
-              cam.project(p.position_m, hw, z_head + hh, 0), cam.project(p.position_m, -hw, z_head + hh, 0), col::kHead);
+              cam.project(p.position_m, hw, z_head + hh, 0), cam.project(p.position_m, -hw, z_head + hh, 0),
+              col::kHead);
     }
     dl.head_px.push_back({h.x, h.y});
   }
@@ -328,7 +333,8 @@ DrawList build_draw_list(const LineGeometry& g, const FrameState& st, const Rend
   hud.speed_kmh = o.speed_kmh;
   hud.exaggeration = side ? o.vertical_exaggeration : o.vertical_exaggeration / 10.0;
   hud.dropper_legend = forces;
-  for (const auto& p : st.pantographs) hud.gauges.push_back({p.name, p.contact_force_N, o.gauge_max_N, p.contact_force_N <= 0});
+  for (const auto& p : st.pantographs)
+    hud.gauges.push_back({p.name, p.contact_force_N, o.gauge_max_N, p.contact_force_N <= 0});
   if (side) {
     const double len = nice_length(0.12 * W / cam.sx);
     hud.scale_bar_px = len * cam.sx;

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "wirewave/render.h"
 #include "wirewave/recording.h"
+#include "wirewave/render.h"
 
 namespace wirewave {
 
@@ -87,7 +87,8 @@ std::vector<FrameState> frame_states(const Model& m, const Recording& rec, doubl
 LineGeometry line_geometry(const Model& m, const std::vector<double>& stations) {
   const CatenaryDesc& c = m.scene().catenary;
   const Mesh& mesh = m.statics().mesh();
-  if (mesh.x_m.size() != stations.size()) throw std::logic_error("the wire field is not on the static model's stations");
+  if (mesh.x_m.size() != stations.size())
+    throw std::logic_error("the wire field is not on the static model's stations");
   LineGeometry g;
   g.x_m = stations;
   g.encumbrance_m = c.kind == CatenaryKind::SingleWire ? 0.0 : c.encumbrance_m;
@@ -99,8 +100,9 @@ LineGeometry line_geometry(const Model& m, const std::vector<double>& stations) 
   // wires' weight (the catenary's classic sag w L^2 / 8 T), never closer than 0.2 m
   const double L = c.span_length_m, g_m_s2 = 9.81;
   const double w = g_m_s2 * (c.contact_wire.mass_per_length_kg_m + c.messenger_wire.mass_per_length_kg_m);
-  const double sag =
-      c.messenger_wire.tension_N > 0 ? std::min(w * L * L / (8 * c.messenger_wire.tension_N), c.encumbrance_m - 0.2) : 0;
+  const double sag = c.messenger_wire.tension_N > 0
+                         ? std::min(w * L * L / (8 * c.messenger_wire.tension_N), c.encumbrance_m - 0.2)
+                         : 0;
   auto bump = [&](double x) {
     const double u = std::fmod(x, L) / L;
     return 4 * u * (1 - u);

@@ -2,9 +2,9 @@
 // framebuffer resolved into a single-sample one, BGRA read-back turned top-down, and the HUD drawn
 // by Cairo straight onto those bytes (Cairo's ARGB32 is BGRA in memory on little-endian machines).
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
+#include <GL/osmesa.h>
 #include <cairo.h>
 
 #include <algorithm>
@@ -176,8 +176,17 @@ FrameRenderer::FrameRenderer(int width, int height) : impl_(std::make_unique<Imp
   r.w = width;
   r.h = height;
   ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);  // Mesa would write a cache under $HOME
-  const int attribs[] = {OSMESA_FORMAT,       OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                         OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         24,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         3,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         3,
+                         0};
   r.ctx = OSMesaCreateContextAttribs(attribs, nullptr);
   if (!r.ctx) throw RunError("OSMesa cannot create a GL 3.3 core context (is libosmesa6 installed?)");
   r.osmesa_buffer.resize(static_cast<std::size_t>(width) * height * 4);
@@ -257,8 +266,11 @@ const std::vector<std::uint8_t>& FrameRenderer::render(const DrawList& list) {
   std::vector<Packed> v(list.triangles.size());
   for (std::size_t i = 0; i < v.size(); ++i) {
     const DrawVertex& d = list.triangles[i];
-    v[i] = {d.x, d.y, d.z, {static_cast<std::uint8_t>(d.rgb >> 16), static_cast<std::uint8_t>(d.rgb >> 8),
-                            static_cast<std::uint8_t>(d.rgb), 255}};
+    v[i] = {d.x,
+            d.y,
+            d.z,
+            {static_cast<std::uint8_t>(d.rgb >> 16), static_cast<std::uint8_t>(d.rgb >> 8),
+             static_cast<std::uint8_t>(d.rgb), 255}};
   }
   glBindFramebuffer(GL_FRAMEBUFFER, r.msaa_fbo);
   glViewport(0, 0, r.w, r.h);

@@ -190,17 +190,17 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
          "<th>real-time factor</th></tr>\n";
     for (const auto& c : compared) {
       if (!c.error.empty()) {
-        o << "<tr><td>" << html_escape(c.model) << "</td><td colspan=\"10\" class=\"bad\">did not run: "
-          << html_escape(c.error) << "</td></tr>\n";
+        o << "<tr><td>" << html_escape(c.model)
+          << "</td><td colspan=\"10\" class=\"bad\">did not run: " << html_escape(c.error) << "</td></tr>\n";
         continue;
       }
       for (const auto& p : c.eval.metrics.pantographs)
-        o << "<tr><td>" << html_escape(c.model) << (c.model == name_of(s.run.model) ? " (this report)" : "") << "</td><td>"
-          << html_escape(p.name) << "</td><td class=\"n\">" << num(p.mean_force_N) << "</td><td class=\"n\">"
-          << num(p.std_force_N) << "</td><td class=\"n\">" << num(p.max_force_N) << "</td><td class=\"n\">"
-          << num(p.min_force_N) << "</td><td class=\"n\">" << num(p.contact_loss_percent) << "</td><td class=\"n\">"
-          << num(1000 * p.max_support_uplift_m) << "</td><td class=\"n\">" << c.dofs << "</td><td class=\"n\">"
-          << num(c.rec.wall_time_s, 3) << "</td><td class=\"n\">"
+        o << "<tr><td>" << html_escape(c.model) << (c.model == name_of(s.run.model) ? " (this report)" : "")
+          << "</td><td>" << html_escape(p.name) << "</td><td class=\"n\">" << num(p.mean_force_N)
+          << "</td><td class=\"n\">" << num(p.std_force_N) << "</td><td class=\"n\">" << num(p.max_force_N)
+          << "</td><td class=\"n\">" << num(p.min_force_N) << "</td><td class=\"n\">" << num(p.contact_loss_percent)
+          << "</td><td class=\"n\">" << num(1000 * p.max_support_uplift_m) << "</td><td class=\"n\">" << c.dofs
+          << "</td><td class=\"n\">" << num(c.rec.wall_time_s, 3) << "</td><td class=\"n\">"
           << num(c.simulated_s / std::max(c.rec.wall_time_s, 1e-9), 3) << "</td></tr>\n";
     }
     o << "</table>\n";
@@ -256,8 +256,8 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
   std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
   o << "<section id=\"run\"><h2>Run facts</h2><table>"
     << "<tr><th>wirewave</th><td>" << version() << " (" << git_commit() << ")</td></tr>"
-    << "<tr><th>model, integrator</th><td>" << html_escape(name_of(s.run.model)) << ", " << integrator_name(m.integrator())
-    << "</td></tr>"
+    << "<tr><th>model, integrator</th><td>" << html_escape(name_of(s.run.model)) << ", "
+    << integrator_name(m.integrator()) << "</td></tr>"
     << "<tr><th>time step, steps</th><td>" << num(m.time_step_s()) << " s, " << rec.steps << "</td></tr>"
     << "<tr><th>unknowns</th><td>" << m.dofs() << "</td></tr>"
     << "<tr><th>simulated, wall time</th><td>" << num(m.duration_s()) << " s in " << num(rec.wall_time_s, 3)
@@ -274,17 +274,20 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
   const auto t1 = std::chrono::steady_clock::now();
 
   // the folder: page, figures, data
-  write_dir_atomically(dir, [&](const std::string& d) {
-    std::string anim;
-    if (animation) {
-      const auto a0 = std::chrono::steady_clock::now();
-      anim = animation_html(animation(d));
-      timing.animation_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - a0).count();
-    }
-    write_text_file(d + "/index.html", page_head + anim + o.str());
-    for (const auto& [name, bytes] : files) write_text_file(d + "/" + name, bytes);
-    write_simulation_files(d, m, rec, eval);
-  }, inputs);
+  write_dir_atomically(
+      dir,
+      [&](const std::string& d) {
+        std::string anim;
+        if (animation) {
+          const auto a0 = std::chrono::steady_clock::now();
+          anim = animation_html(animation(d));
+          timing.animation_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - a0).count();
+        }
+        write_text_file(d + "/index.html", page_head + anim + o.str());
+        for (const auto& [name, bytes] : files) write_text_file(d + "/" + name, bytes);
+        write_simulation_files(d, m, rec, eval);
+      },
+      inputs);
   const auto t2 = std::chrono::steady_clock::now();
   timing.plots_s = std::chrono::duration<double>(t1 - t0).count();
   timing.writing_s = std::chrono::duration<double>(t2 - t1).count() - timing.animation_s;

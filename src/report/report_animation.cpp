@@ -52,7 +52,8 @@ ReportAnimation write_report_animation(const std::string& dir, const Model& m, c
     for (double xs : line.support_x_m)
       if (m.scene().analysis.in_window(xs)) {
         const double t = (xs - m.scene().run.start_m) / m.scene().run.speed_m_s();
-        const auto k = static_cast<std::size_t>(std::clamp(std::lround(t * fps), 0L, static_cast<long>(frames.size()) - 1));
+        const auto k =
+            static_cast<std::size_t>(std::clamp(std::lround(t * fps), 0L, static_cast<long>(frames.size()) - 1));
         std::snprintf(caption, sizeof caption, "%s passing the support at %.0f m, %.2f s",
                       frames[k].pantographs[0].name.c_str(), xs, frames[k].time_s);
         keys.push_back({k, caption});

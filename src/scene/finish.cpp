@@ -77,7 +77,8 @@ bool applies(const spec::KeySpec& k, const SceneDesc& s, int index) {
   if (k.gate_key.empty()) return true;
   std::string value;
   if (k.gate_key == "catenary.kind") value = name_of(s.catenary.kind);
-  if (k.gate_key == "pantograph[].kind" && index >= 0) value = name_of(s.pantographs[static_cast<std::size_t>(index)].kind);
+  if (k.gate_key == "pantograph[].kind" && index >= 0)
+    value = name_of(s.pantographs[static_cast<std::size_t>(index)].kind);
   for (const auto& g : k.gate_values)
     if (g == value) return true;
   return false;

@@ -161,7 +161,9 @@ std::vector<std::string> enum_choices(const EnumName<E> (&names)[N]) {
 template <typename E, std::size_t N, typename F>
 Access set_enum(const EnumName<E> (&names)[N], F field) {
   return {[&names, field](SceneDesc& s, int i, const Value& v) { field(s, i) = enum_value(names, v.text); },
-          [&names, field](const SceneDesc& s, int i) { return str(enum_name(names, field(const_cast<SceneDesc&>(s), i))); }};
+          [&names, field](const SceneDesc& s, int i) {
+            return str(enum_name(names, field(const_cast<SceneDesc&>(s), i)));
+          }};
 }
 
 #define FIELD(expr)                   \
@@ -188,9 +190,10 @@ std::vector<KeySpec> build_table() {
                   .def(str("")));
 
   // catenary geometry
-  t.push_back(Key(make("catenary.kind", T::String, "", "Catenary type.", set_enum(kCatenaryKinds, FIELD(s.catenary.kind))))
-                  .choose(enum_choices(kCatenaryKinds))
-                  .def(str("simple")));
+  t.push_back(
+      Key(make("catenary.kind", T::String, "", "Catenary type.", set_enum(kCatenaryKinds, FIELD(s.catenary.kind))))
+          .choose(enum_choices(kCatenaryKinds))
+          .def(str("simple")));
   t.push_back(Key(make("catenary.span_count", T::Int, "", "Number of spans; supports at x = 0, L, ..., n L.",
                        set_int(FIELD(s.catenary.span_count))))
                   .range(1, 200)
@@ -370,27 +373,30 @@ std::vector<KeySpec> build_table() {
           .min_size(1)
           .max_size(10)
           .gated("pantograph[].kind", lumped, true));
-  t.push_back(Key(make("pantograph[].stiffnesses_N_m", T::FloatArray, "N/m",
-                       "k_i joins mass i to mass i+1; the last joins the roof.",
-                       set_array([pan](SceneDesc& s, int i) -> std::vector<double>& { return pan(s, i).stiffnesses_N_m; })))
-                  .range(0.0, 1e8)
-                  .min_size(1)
-                  .max_size(10)
-                  .gated("pantograph[].kind", lumped, true));
-  t.push_back(Key(make("pantograph[].dampings_Ns_m", T::FloatArray, "N s/m", "c_i, same layout as the stiffnesses.",
-                       set_array([pan](SceneDesc& s, int i) -> std::vector<double>& { return pan(s, i).dampings_Ns_m; })))
-                  .range(0.0, 1e6)
-                  .min_size(1)
-                  .max_size(10)
-                  .gated("pantograph[].kind", lumped, true));
-  t.push_back(Key(make("pantograph[].aero_force_N", T::FloatArray, "N",
-                       "Aerodynamic uplift on the head, c0 + c1 v + c2 v^2 with v in km/h.",
-                       set_array([pan](SceneDesc& s, int i) -> std::vector<double>& { return pan(s, i).aero_force_N; })))
-                  .range(-1e4, 1e4)
-                  .min_size(3)
-                  .max_size(3)
-                  .def(arr({0.0, 0.0, 0.0}))
-                  .gated("pantograph[].kind", lumped, false));
+  t.push_back(
+      Key(make("pantograph[].stiffnesses_N_m", T::FloatArray, "N/m",
+               "k_i joins mass i to mass i+1; the last joins the roof.",
+               set_array([pan](SceneDesc& s, int i) -> std::vector<double>& { return pan(s, i).stiffnesses_N_m; })))
+          .range(0.0, 1e8)
+          .min_size(1)
+          .max_size(10)
+          .gated("pantograph[].kind", lumped, true));
+  t.push_back(
+      Key(make("pantograph[].dampings_Ns_m", T::FloatArray, "N s/m", "c_i, same layout as the stiffnesses.",
+               set_array([pan](SceneDesc& s, int i) -> std::vector<double>& { return pan(s, i).dampings_Ns_m; })))
+          .range(0.0, 1e6)
+          .min_size(1)
+          .max_size(10)
+          .gated("pantograph[].kind", lumped, true));
+  t.push_back(
+      Key(make("pantograph[].aero_force_N", T::FloatArray, "N",
+               "Aerodynamic uplift on the head, c0 + c1 v + c2 v^2 with v in km/h.",
+               set_array([pan](SceneDesc& s, int i) -> std::vector<double>& { return pan(s, i).aero_force_N; })))
+          .range(-1e4, 1e4)
+          .min_size(3)
+          .max_size(3)
+          .def(arr({0.0, 0.0, 0.0}))
+          .gated("pantograph[].kind", lumped, false));
 
   // contact
   t.push_back(Key(make("contact.stiffness_N_m", T::Float, "N/m",

@@ -17,8 +17,8 @@ namespace {
 constexpr long kEnergyCheckEvery = 128;
 
 // the contact points of pantograph i for this step, with the caller's force on its masses
-void contacts_with_external_force(const CatenaryModel& cat, const Model& m, State& s, std::size_t i,
-                                  ContactPoint& now, ContactPoint& next) {
+void contacts_with_external_force(const CatenaryModel& cat, const Model& m, State& s, std::size_t i, ContactPoint& now,
+                                  ContactPoint& next) {
   cat.contacts(m, s, i, now, next);
   if (i < s.external_force_N.size() && !s.external_force_N[i].empty())
     now.mass_force_N = next.mass_force_N = &s.external_force_N[i];

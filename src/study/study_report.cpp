@@ -131,8 +131,9 @@ std::vector<ResultRow> read_results_csv(const std::string& path, std::vector<std
     r.cells = std::move(rec.cells);
     r.columns = std::move(rec.columns);
     if (r.cells.size() != header->size())
-      throw scene_error({path, n, 1}, "row", std::to_string(r.cells.size()) + " cells (the header has " +
-                                                 std::to_string(header->size()) + ")");
+      throw scene_error(
+          {path, n, 1}, "row",
+          std::to_string(r.cells.size()) + " cells (the header has " + std::to_string(header->size()) + ")");
     // the case number and its status
     std::int64_t idx = 0;
     if (!parse_whole_number(r.cells[0], kMaxCasesCeiling, &idx))

@@ -36,15 +36,17 @@ TEST_CASE("browser: Chromium shows the whole report, not blank, with the metrics
   }
   const std::string dir = wwtest::temp_dir("browser");
   // a shortened shipped scene: the EN 50318 case over its first four spans
-  auto r = wwtest::run_cli("report '" + wwtest::scene_path("en50318_2002_250.toml") +
-                           "' --set run.end_m=300 --set analysis.window_start_m=120 --set analysis.window_end_m=240 -o '" +
-                           dir + "/report' --quiet");
+  auto r =
+      wwtest::run_cli("report '" + wwtest::scene_path("en50318_2002_250.toml") +
+                      "' --set run.end_m=300 --set analysis.window_start_m=120 --set analysis.window_end_m=240 -o '" +
+                      dir + "/report' --quiet");
   REQUIRE(r.code == 0);
   const std::string url = "file://" + fs::absolute(dir + "/report/index.html").string();
   const int W = 1280, H = 16000;
   const std::string shot = dir + "/shot.png", dom = dir + "/dom.html";
-  REQUIRE(std::system(chromium_command(exe, dir, "--window-size=" + std::to_string(W) + "," + std::to_string(H) +
-                                                     " --screenshot='" + shot + "' '" + url + "'")
+  REQUIRE(std::system(chromium_command(exe, dir,
+                                       "--window-size=" + std::to_string(W) + "," + std::to_string(H) +
+                                           " --screenshot='" + shot + "' '" + url + "'")
                           .c_str()) == 0);
   REQUIRE(std::system(chromium_command(exe, dir, "--dump-dom '" + url + "' >'" + dom + "'").c_str()) == 0);
 
@@ -67,11 +69,11 @@ TEST_CASE("browser: Chromium shows the whole report, not blank, with the metrics
       palette_blue += c == 0x0072B2;  // the first series' colour in the figures
     }
   INFO("ink " << ink << " px, " << colours.size() << " colours, last drawn row " << last_ink_row);
-  CHECK(ink > 0.03 * W * 2000);       // text, tables and figures, not a blank page
-  CHECK(colours.size() > 200);        // anti-aliased text and coloured figures
-  CHECK(palette_blue > 1000);         // the figures' PNGs were loaded
-  CHECK(last_ink_row > 4000);         // a long page: every section was laid out
-  CHECK(last_ink_row < H - 200);      // and all of it fits the shot: the screenshot is the full page
+  CHECK(ink > 0.03 * W * 2000);   // text, tables and figures, not a blank page
+  CHECK(colours.size() > 200);    // anti-aliased text and coloured figures
+  CHECK(palette_blue > 1000);     // the figures' PNGs were loaded
+  CHECK(last_ink_row > 4000);     // a long page: every section was laid out
+  CHECK(last_ink_row < H - 200);  // and all of it fits the shot: the screenshot is the full page
 
   // the DOM: the metrics table with the run's mean force
   const std::string html = wwtest::read_file(dom);

@@ -51,12 +51,13 @@ std::vector<double> json_numbers(const std::string& text, const std::string& key
 
 // the regression record: each shipped scene's statistics per pantograph, blessed on purpose by
 // scripts/bless_regression.py (the suite only reads it; never writes into the source tree)
-const char* kRegressionKeys[] = {"mean_force_N",         "std_force_N",      "max_force_N",
-                                 "min_force_N",          "max_support_uplift_m", "stat_max_force_N",
-                                 "stat_min_force_N",     "contact_loss_percent"};
+const char* kRegressionKeys[] = {"mean_force_N",     "std_force_N",          "max_force_N",
+                                 "min_force_N",      "max_support_uplift_m", "stat_max_force_N",
+                                 "stat_min_force_N", "contact_loss_percent"};
 std::string regression_path() { return std::string(WIREWAVE_SOURCE_DIR) + "/tests/regression/expected_metrics.csv"; }
 
-TEST_CASE("cli: every shipped scene simulates, writes the contract's files and keeps its blessed statistics", "[slow]") {
+TEST_CASE("cli: every shipped scene simulates, writes the contract's files and keeps its blessed statistics",
+          "[slow]") {
   const auto expected = lines(wwtest::read_file(regression_path()));
   for (const char* name :
        {"en50318_2002_250", "en50318_2002_300", "china_simple_dsa380", "stitched_350", "paper_simple_single_250",
@@ -187,7 +188,7 @@ TEST_CASE("cli: a successful run replaces its earlier output folder as a whole",
   REQUIRE(fs::exists(dir + "/out/frames.bin"));
   auto r = run_cli("simulate '" + scene + "' -o '" + dir + "/out' --quiet");
   REQUIRE(r.code == 0);
-  CHECK(r.out.empty());  // --quiet
+  CHECK(r.out.empty());                              // --quiet
   CHECK_FALSE(fs::exists(dir + "/out/frames.bin"));  // a file of the earlier run only
   CHECK(fs::exists(dir + "/out/metrics.json"));
 }
@@ -306,7 +307,8 @@ TEST_CASE("cli: report --compare-models runs every model and records the one tha
   auto r = run_cli("report '" + wwtest::scene_path("en50318_2002_250.toml") +
                    "' --set run.time_step_s=0.01 --set contact.stiffness_N_m=10000 --set run.end_m=320 "
                    "--set analysis.window_end_m=300 "
-                   "--compare-models --no-animation -o '" + dir + "/out' --quiet");
+                   "--compare-models --no-animation -o '" +
+                   dir + "/out' --quiet");
   REQUIRE(r.code == 0);
   const std::string html = wwtest::read_file(dir + "/out/index.html");
   REQUIRE(html.find("<section id=\"model-comparison\"") != std::string::npos);
@@ -323,7 +325,8 @@ TEST_CASE("cli: report embeds the animation: video with poster, GIF fallback, ke
   const std::string dir = wwtest::temp_dir("report_animation");
   auto r = run_cli("report '" + wwtest::scene_path("en50318_2002_250.toml") +
                    "' --set 'run.model=\"stiffness\"' --set render.width_px=320 --set render.height_px=180 "
-                   "--set render.fps=10 -o '" + dir + "/out' --quiet");
+                   "--set render.fps=10 -o '" +
+                   dir + "/out' --quiet");
   REQUIRE(r.code == 0);
   const std::string html = wwtest::read_file(dir + "/out/index.html");
   REQUIRE(html.find("<section id=\"animation\"") != std::string::npos);
@@ -336,7 +339,8 @@ TEST_CASE("cli: report embeds the animation: video with poster, GIF fallback, ke
   if (wirewave::ffmpeg_available()) {
     CHECK(html.find("<video controls loop muted playsinline preload=\"metadata\" poster=\"keyframe_max_uplift.png\"") !=
           std::string::npos);
-    CHECK(html.find("<source src=\"animation.mp4\" type=\"video/mp4\"><img src=\"animation.gif\"") != std::string::npos);
+    CHECK(html.find("<source src=\"animation.mp4\" type=\"video/mp4\"><img src=\"animation.gif\"") !=
+          std::string::npos);
   } else {
     CHECK(html.find("ffmpeg is not installed") != std::string::npos);
   }

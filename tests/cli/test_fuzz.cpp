@@ -49,13 +49,28 @@ std::string replace_value(const std::string& t, std::size_t at, const std::strin
 
 // one mutant of `text` and what kind it is
 std::pair<std::string, std::string> mutate(const std::string& text, Rng& rng) {
-  static const std::vector<std::string> extremes = {
-      "1e308", "-1e308", "1e-300", "0", "-0.0", "nan", "inf", "-inf", "9223372036854775807", "-9223372036854775808",
-      "1e999", "0x7fffffff", "1_000_000_000", "100000000000000000000", "-1", "2147483648", "1e-320"};
-  static const std::vector<std::string> types = {"\"text\"",   "true", "[1, 2, 3]", "{ a = 1 }", "1979-05-27T07:32:00Z",
-                                                 "[[1], [2]]", "\"\"",   "[]",         "[\"a\", 1]", "'lit'"};
-  static const std::vector<std::string> unicode = {"\xc3\xa9", "\xe2\x80\xae", "\xf0\x9f\x9a\x86", "\xef\xbb\xbf",
-                                                   "\xff\xfe", "\xc0\xaf"};
+  static const std::vector<std::string> extremes = {"1e308",
+                                                    "-1e308",
+                                                    "1e-300",
+                                                    "0",
+                                                    "-0.0",
+                                                    "nan",
+                                                    "inf",
+                                                    "-inf",
+                                                    "9223372036854775807",
+                                                    "-9223372036854775808",
+                                                    "1e999",
+                                                    "0x7fffffff",
+                                                    "1_000_000_000",
+                                                    "100000000000000000000",
+                                                    "-1",
+                                                    "2147483648",
+                                                    "1e-320"};
+  static const std::vector<std::string> types = {
+      "\"text\"",   "true", "[1, 2, 3]", "{ a = 1 }",  "1979-05-27T07:32:00Z",
+      "[[1], [2]]", "\"\"", "[]",        "[\"a\", 1]", "'lit'"};
+  static const std::vector<std::string> unicode = {"\xc3\xa9",     "\xe2\x80\xae", "\xf0\x9f\x9a\x86",
+                                                   "\xef\xbb\xbf", "\xff\xfe",     "\xc0\xaf"};
   std::string t = text;
   const auto values = value_starts(t);
   auto lines = wwtest::lines_of(t);
@@ -81,10 +96,13 @@ std::pair<std::string, std::string> mutate(const std::string& text, Rng& rng) {
       return {wwtest::join_lines(lines), "duplicated table"};
     }
     case 4:
-      if (!values.empty()) return {replace_value(t, values[rng.below(values.size())], extremes[rng.below(extremes.size())]), "extreme number"};
+      if (!values.empty())
+        return {replace_value(t, values[rng.below(values.size())], extremes[rng.below(extremes.size())]),
+                "extreme number"};
       return {t, "extreme number"};
     case 5:
-      if (!values.empty()) return {replace_value(t, values[rng.below(values.size())], types[rng.below(types.size())]), "wrong type"};
+      if (!values.empty())
+        return {replace_value(t, values[rng.below(values.size())], types[rng.below(types.size())]), "wrong type"};
       return {t, "wrong type"};
     case 6: {  // deep nesting: arrays, inline tables, dotted headers, provenance
       const std::size_t depth = 100 + rng.below(60000);
@@ -148,8 +166,8 @@ struct Outcome {
 // run `args` with a hard time limit (coreutils timeout: 124 when it ran out, 128 + n for a signal)
 Outcome run_limited(const std::string& exe, const std::string& args, const std::string& dir, int limit_s) {
   const std::string err = dir + "/err.txt";
-  const std::string cmd = "timeout -s KILL " + std::to_string(limit_s) + " '" + exe + "' " + args +
-                          " >/dev/null 2>'" + err + "' </dev/null";
+  const std::string cmd = "timeout -s KILL " + std::to_string(limit_s) + " '" + exe + "' " + args + " >/dev/null 2>'" +
+                          err + "' </dev/null";
   const int status = std::system(cmd.c_str());
   Outcome o;
   o.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -208,7 +226,11 @@ TEST_CASE("fuzz: mutated scenes and studies end cleanly, exit 0 or 2, every prob
     // studies: sweep --check (loads and validates every case, runs none)
     const std::string args = is_study ? "sweep --check '" + file + "'" : "check '" + file + "'";
     const Outcome o = run_limited(exe, args, dir, 60);
-    std::string verdict = o.code == 0 ? "exit 0" : o.code == 2 ? "exit 2" : o.code == 124 || o.code == 137 ? "hang" : o.code > 128 ? "signal" : "exit " + std::to_string(o.code);
+    std::string verdict = o.code == 0                      ? "exit 0"
+                          : o.code == 2                    ? "exit 2"
+                          : o.code == 124 || o.code == 137 ? "hang"
+                          : o.code > 128                   ? "signal"
+                                                           : "exit " + std::to_string(o.code);
     // every line but the summary is a located problem, no line forged by a value
     if (o.code == 2) {
       const auto ls = wwtest::lines_of(o.err);

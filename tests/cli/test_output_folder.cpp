@@ -23,8 +23,9 @@ using wwtest::run_cli;
 
 namespace {
 // a short run of a small catenary: well under a second with the stiffness model
-const std::string kShort = "--set 'run.model=\"stiffness\"' --set run.end_m=120 --set analysis.window_start_m=60 "
-                     "--set analysis.window_end_m=120 -q";
+const std::string kShort =
+    "--set 'run.model=\"stiffness\"' --set run.end_m=120 --set analysis.window_start_m=60 "
+    "--set analysis.window_end_m=120 -q";
 
 // every entry below `dir` with its contents (files) or "<dir>", for before/after comparisons
 std::map<std::string, std::string> snapshot(const std::string& dir) {
@@ -61,7 +62,8 @@ std::vector<std::string> leftovers(const std::string& dir) {
 }
 }  // namespace
 
-TEST_CASE("output folder: a user's folder, file, the working, home and root folder and inputs are refused", "[output]") {
+TEST_CASE("output folder: a user's folder, file, the working, home and root folder and inputs are refused",
+          "[output]") {
   const std::string p = make_project("out-refuse");
   const auto before = snapshot(p);
   struct Case {
@@ -208,9 +210,9 @@ TEST_CASE("output folder: six concurrent writers to one folder end in one whole 
   for (int round = 0; round < 5; ++round) {
     std::vector<pid_t> pids;
     for (int i = 0; i < 6; ++i)
-      pids.push_back(wwtest::start_cli({"simulate", p + "/my.toml", "-o", p + "/out", "--set", "run.model=\"stiffness\"", "--set",
-                            "run.end_m=120", "--set", "analysis.window_start_m=60", "--set",
-                            "analysis.window_end_m=120", "-q"}));
+      pids.push_back(wwtest::start_cli({"simulate", p + "/my.toml", "-o", p + "/out", "--set",
+                                        "run.model=\"stiffness\"", "--set", "run.end_m=120", "--set",
+                                        "analysis.window_start_m=60", "--set", "analysis.window_end_m=120", "-q"}));
     for (pid_t pid : pids) CHECK(exit_code(pid) == 0);
     CHECK(leftovers(p).empty());
     for (const char* f : {"series.csv", "metrics.json", "run.toml", ".wirewave-manifest"})
@@ -218,13 +220,14 @@ TEST_CASE("output folder: six concurrent writers to one folder end in one whole 
   }
 }
 
-TEST_CASE("output folder: SIGTERM during simulate and render --format mp4 leaves the previous output", "[output][signal][slow]") {
+TEST_CASE("output folder: SIGTERM during simulate and render --format mp4 leaves the previous output",
+          "[output][signal][slow]") {
   const std::string p = make_project("out-signal");
   // a previous result, then a long run into the same folder, stopped mid-way
   REQUIRE(run_cli("simulate my.toml -o out " + std::string(kShort), p).code == 0);
   const auto previous = snapshot(p + "/out");
-  const pid_t sim = wwtest::start_cli({"simulate", p + "/my.toml", "-o", p + "/out", "--set", "run.model=\"fe\"", "--set",
-                           "run.time_step_s=5e-6", "-q"});  // several seconds
+  const pid_t sim = wwtest::start_cli({"simulate", p + "/my.toml", "-o", p + "/out", "--set", "run.model=\"fe\"",
+                                       "--set", "run.time_step_s=5e-6", "-q"});  // several seconds
   std::this_thread::sleep_for(std::chrono::milliseconds(700));
   ::kill(sim, SIGTERM);
   CHECK(exit_code(sim) == 128 + SIGTERM);
@@ -234,8 +237,9 @@ TEST_CASE("output folder: SIGTERM during simulate and render --format mp4 leaves
   // render --format mp4: wait for ffmpeg to be fed, then stop the run
   REQUIRE(run_cli("render my.toml -o video --format mp4 --width 160 --height 96 " + std::string(kShort), p).code == 0);
   const auto previous_video = snapshot(p + "/video");
-  const pid_t ren = wwtest::start_cli({"render", p + "/my.toml", "-o", p + "/video", "--format", "mp4", "--width", "640",
-                           "--height", "360", "--set", "run.model=\"stiffness\"", "--fps", "120", "-q"});  // 208 frames
+  const pid_t ren =
+      wwtest::start_cli({"render", p + "/my.toml", "-o", p + "/video", "--format", "mp4", "--width", "640", "--height",
+                         "360", "--set", "run.model=\"stiffness\"", "--fps", "120", "-q"});  // 208 frames
   pid_t ffmpeg = 0;
   for (int i = 0; i < 400 && !ffmpeg; ++i) {
     for (const auto& c : wwtest::children_of(ren))
@@ -282,10 +286,12 @@ TEST_CASE("output folder: what a review found: set-aside outputs, nested leftove
                     Catch::Contains("changed since wirewave wrote them"));
   CHECK(wwtest::read_file(p + "/out/a.txt") == "54321");
   // parents a failed run created are removed again
-  CHECK_THROWS(wirewave::write_dir_atomically(p + "/n1/n2/out", [](const std::string&) { throw std::runtime_error("x"); }));
+  CHECK_THROWS(
+      wirewave::write_dir_atomically(p + "/n1/n2/out", [](const std::string&) { throw std::runtime_error("x"); }));
   CHECK_FALSE(fs::exists(p + "/n1"));
   // refused before the run: a name too long for the hidden sibling, a file on the way
-  CHECK_THROWS_WITH(wirewave::check_output_dir(p + "/" + std::string(220, 'x')), Catch::Contains("longer than 200 bytes"));
+  CHECK_THROWS_WITH(wirewave::check_output_dir(p + "/" + std::string(220, 'x')),
+                    Catch::Contains("longer than 200 bytes"));
   CHECK_THROWS_WITH(wirewave::check_output_dir(p + "/my.toml/out"), Catch::Contains("is not a folder"));
   CHECK(leftovers(p).empty());
 }

@@ -33,8 +33,8 @@ TEST_CASE("run cost: the output estimate is within a factor 2 of a simulate fold
   REQUIRE(run_cli("simulate '" + scene + "' --set 'run.model=\"stiffness\"' -o '" + dir + "/out' -q").code == 0);
   double bytes = 0;
   for (const auto& e : fs::directory_iterator(dir + "/out")) bytes += static_cast<double>(e.file_size());
-  const auto c = wirewave::estimate_run_cost(
-      wirewave::load_scene(scene, {wirewave::parse_override("run.model=\"stiffness\"")}));
+  const auto c =
+      wirewave::estimate_run_cost(wirewave::load_scene(scene, {wirewave::parse_override("run.model=\"stiffness\"")}));
   CHECK(c.output_bytes > bytes / 2);
   CHECK(c.output_bytes < bytes * 2);
 }
@@ -75,7 +75,8 @@ TEST_CASE("run cost: a run of one step or a window shorter than the filter needs
   CHECK(r.err.find("analysis.window_end_m: the evaluation window holds 72 samples, fewer than the 150") !=
         std::string::npos);
   // with a 60 Hz cut-off 50 samples are enough
-  CHECK(run_cli("check " + scene + " --set analysis.window_start_m=300 --set analysis.window_end_m=305 "
+  CHECK(run_cli("check " + scene +
+                " --set analysis.window_start_m=300 --set analysis.window_end_m=305 "
                 "--set analysis.lowpass_hz=60")
             .code == 0);
 }
@@ -100,8 +101,9 @@ TEST_CASE("run cost: a contact spring the time step cannot follow is refused, a 
 TEST_CASE("run cost: a video without ffmpeg is refused before the run (exit 2), PNG frames need none", "[cost]") {
   const std::string dir = wwtest::temp_dir("no-ffmpeg");
   const std::string scene = "'" + wwtest::scene_path("en50318_2002_250.toml") + "'";
-  const std::string short_run = " --set 'run.model=\"stiffness\"' --set run.end_m=300 --set analysis.window_start_m=240 "
-                                "--set analysis.window_end_m=300 --width 160 --height 96 -q";
+  const std::string short_run =
+      " --set 'run.model=\"stiffness\"' --set run.end_m=300 --set analysis.window_start_m=240 "
+      "--set analysis.window_end_m=300 --width 160 --height 96 -q";
   // a PATH without ffmpeg (wirewave itself is started by its full path)
   auto r = run_cli("render " + scene + " --format mp4 -o '" + dir + "/video'" + short_run, "", "PATH=/nonexistent");
   CHECK(r.code == 2);

@@ -64,9 +64,9 @@ TEST_CASE("sweep: one job, two jobs and three merged shards give byte-identical 
   std::string shards;
   for (int k = 1; k <= 3; ++k) {
     const std::string out = dir + "/s" + std::to_string(k);
-    REQUIRE(run_cli("sweep " + en_scene() + " " + kGrid + " --shard " + std::to_string(k) + "/3 -o '" + out +
-                    "' --quiet")
-                .code == 0);
+    REQUIRE(
+        run_cli("sweep " + en_scene() + " " + kGrid + " --shard " + std::to_string(k) + "/3 -o '" + out + "' --quiet")
+            .code == 0);
     shards += " '" + out + "'";
   }
   auto m = run_cli("sweep-merge" + shards + " -o '" + dir + "/merged' --quiet");
@@ -133,15 +133,18 @@ TEST_CASE("sweep: raising the static force raises the mean contact force by as m
   // under 20 N: the frame's 50 N/m roof spring takes back k2 e F per newton of lift, with e the
   // compliance under the head (< 1 mm/N here), so the step lies within 5 % below 20 N.
   const std::string dir = wwtest::temp_dir("sweep_force");
-  auto r = run_cli("sweep " + en_scene() + " --set 'run.model=\"stiffness\"' "
-                   "--vary 'pantograph[0].static_force_N=100:160:4' --no-case-reports -o '" + dir + "/out' --quiet");
+  auto r = run_cli("sweep " + en_scene() +
+                   " --set 'run.model=\"stiffness\"' "
+                   "--vary 'pantograph[0].static_force_N=100:160:4' --no-case-reports -o '" +
+                   dir + "/out' --quiet");
   REQUIRE(r.code == 0);
   const auto fm = csv_column(wwtest::read_file(dir + "/out/results.csv"), "p0_mean_force_N");
   REQUIRE(fm.size() == 4);
   const double first = std::stod(fm[1]) - std::stod(fm[0]);
   CHECK(first <= 20.0);
   CHECK(first >= 19.0);
-  for (std::size_t i = 2; i < fm.size(); ++i) CHECK(std::stod(fm[i]) - std::stod(fm[i - 1]) == Approx(first).epsilon(5e-3));
+  for (std::size_t i = 2; i < fm.size(); ++i)
+    CHECK(std::stod(fm[i]) - std::stod(fm[i - 1]) == Approx(first).epsilon(5e-3));
 }
 
 TEST_CASE("sweep: the Slurm array and GNU parallel example scripts produce the one-machine result", "[slow]") {
@@ -152,8 +155,8 @@ TEST_CASE("sweep: the Slurm array and GNU parallel example scripts produce the o
   const std::string script = std::string(WIREWAVE_SOURCE_DIR) + "/scripts/slurm/sweep.sbatch";
   for (int id = 1; id <= 3; ++id) {
     const std::string cmd = "cd '" + dir + "' && SLURM_ARRAY_TASK_ID=" + std::to_string(id) +
-                            " SLURM_ARRAY_TASK_MIN=1 SLURM_ARRAY_TASK_COUNT=3 WIREWAVE='" + WIREWAVE_EXE +
-                            "' STUDY='" + study + "' OUT=slurm bash '" + script + "' >/dev/null 2>&1";
+                            " SLURM_ARRAY_TASK_MIN=1 SLURM_ARRAY_TASK_COUNT=3 WIREWAVE='" + WIREWAVE_EXE + "' STUDY='" +
+                            study + "' OUT=slurm bash '" + script + "' >/dev/null 2>&1";
     REQUIRE(std::system(cmd.c_str()) == 0);
   }
   REQUIRE(run_cli("sweep-merge '" + dir + "/slurm/shard_1' '" + dir + "/slurm/shard_2' '" + dir +
@@ -163,8 +166,8 @@ TEST_CASE("sweep: the Slurm array and GNU parallel example scripts produce the o
   CHECK(one == wwtest::read_file(dir + "/slurm/merged/results.csv"));
   // the GNU parallel script (it falls back to xargs -P when parallel is not installed)
   const std::string par = std::string(WIREWAVE_SOURCE_DIR) + "/scripts/sweep_parallel.sh";
-  const std::string cmd = "WIREWAVE='" + std::string(WIREWAVE_EXE) + "' bash '" + par + "' '" + study + "' 3 '" +
-                          dir + "/par' >/dev/null 2>&1";
+  const std::string cmd = "WIREWAVE='" + std::string(WIREWAVE_EXE) + "' bash '" + par + "' '" + study + "' 3 '" + dir +
+                          "/par' >/dev/null 2>&1";
   REQUIRE(std::system(cmd.c_str()) == 0);
   CHECK(one == wwtest::read_file(dir + "/par/merged/results.csv"));
 }
@@ -283,7 +286,8 @@ const std::vector<std::string> kSlow = {"--set",
                                         "2"};
 }  // namespace
 
-TEST_CASE("sweep-merge: a study.toml edited or from another version is refused, located, nothing written", "[sweep][slow]") {
+TEST_CASE("sweep-merge: a study.toml edited or from another version is refused, located, nothing written",
+          "[sweep][slow]") {
   const std::string shares = make_shares("merge_toml");
   // untouched, the shares merge (so each refusal below is the edit's doing)
   REQUIRE(run_cli("sweep-merge '" + shares + "/s1' '" + shares + "/s2' -o '" + shares + "/ok' --quiet").code == 0);
@@ -695,8 +699,9 @@ TEST_CASE("sweep: the default case time limit follows the study's largest estima
   CHECK(wirewave::default_case_timeout_s(quick) == 3600.0);
   // a 2 us step on fe: about 9 minutes estimated, so 20 times that
   const wirewave::Study slow = study_with("\"run.time_step_s=2e-6\"");
-  const double estimate = wirewave::estimate_run_cost(
-      wirewave::load_scene(scene, {wirewave::parse_override("run.time_step_s=2e-6")})).cpu_s;
+  const double estimate =
+      wirewave::estimate_run_cost(wirewave::load_scene(scene, {wirewave::parse_override("run.time_step_s=2e-6")}))
+          .cpu_s;
   CHECK(slow.largest_case_cost_s == Approx(estimate));
   CHECK(estimate > 300);
   CHECK(wirewave::default_case_timeout_s(slow) == Approx(20 * estimate));

@@ -13,8 +13,11 @@ using namespace wirewave;
 namespace {
 // the EN 50318 250 km/h scene on one model, shortened to about 3 spans of travel
 Model en50318_on(const char* model, std::vector<Override> more = {}) {
-  std::vector<Override> ov = {{"run.model", model, ""}, {"run.start_m", "240.0", ""}, {"run.end_m", "420.0", ""},
-                              {"analysis.window_start_m", "240.0", ""}, {"analysis.window_end_m", "420.0", ""}};
+  std::vector<Override> ov = {{"run.model", model, ""},
+                              {"run.start_m", "240.0", ""},
+                              {"run.end_m", "420.0", ""},
+                              {"analysis.window_start_m", "240.0", ""},
+                              {"analysis.window_end_m", "420.0", ""}};
   ov.insert(ov.end(), more.begin(), more.end());
   return build_model(load_scene(wwtest::scene_path("en50318_2002_250.toml"), ov));
 }
@@ -22,8 +25,8 @@ const char* const kModels[] = {"\"stiffness\"", "\"string_modal\"", "\"fe\""};
 
 // two states hold the same value, bit for bit (the scratch is not part of it)
 bool same_value(const State& a, const State& b) {
-  bool same = a.step == b.step && a.time_s == b.time_s && a.contact_force_N == b.contact_force_N &&
-              a.wire == b.wire && a.wire_rate == b.wire_rate && a.wire_effective_load == b.wire_effective_load &&
+  bool same = a.step == b.step && a.time_s == b.time_s && a.contact_force_N == b.contact_force_N && a.wire == b.wire &&
+              a.wire_rate == b.wire_rate && a.wire_effective_load == b.wire_effective_load &&
               a.contact_active == b.contact_active && a.dropper_slack == b.dropper_slack &&
               a.dropper_force_change_N == b.dropper_force_change_N && a.min_dropper_force_N == b.min_dropper_force_N &&
               a.chains.size() == b.chains.size();

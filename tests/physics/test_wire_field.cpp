@@ -1,8 +1,8 @@
 // The wire field each model keeps at the steps it is asked for: at the head it must agree with
 // the uplift the model records at the contact point, it is kept at exactly those steps, and it
 // is quiet far ahead of the pantograph.
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 
 #include "../helpers.h"
@@ -49,7 +49,8 @@ TEST_CASE("wire field: every model's snapshot agrees at the head with the record
       // moved yet,
       // except through the quasi-static line of the stiffness model, which reaches a span or so
       if (std::string(model) != "stiffness") {
-        const double front = rec.pantographs[0].position_m[0] + m.waves().contact_wave_speed_m_s * rec.fields[j].time_s + 60.0;
+        const double front =
+            rec.pantographs[0].position_m[0] + m.waves().contact_wave_speed_m_s * rec.fields[j].time_s + 60.0;
         for (std::size_t st = 0; st < rec.field_x_m.size(); ++st)
           if (rec.field_x_m[st] > front && rec.field_x_m[st] < s.catenary.line_length_m())
             CHECK(std::abs(rec.fields[j].contact_m[st]) < 0.02 * peak);

@@ -23,7 +23,8 @@ struct Synthetic {
   FrameState state;
 };
 Synthetic synthetic(double head_x = 100.0) {
-  Synthetic s{build_model(load_scene_text(wwtest::simple_scene(4, "[run]\nmodel = \"fe\"\n"), "synthetic.toml")), {}, {}};
+  Synthetic s{
+      build_model(load_scene_text(wwtest::simple_scene(4, "[run]\nmodel = \"fe\"\n"), "synthetic.toml")), {}, {}};
   const auto& x = s.model.statics().mesh().x_m;
   s.line = line_geometry(s.model, x);
   s.state.time_s = 1.25;
@@ -32,11 +33,13 @@ Synthetic synthetic(double head_x = 100.0) {
     s.state.contact_m.push_back(0.06 * bump);
     s.state.messenger_m.push_back(0.025 * bump);
   }
-  for (const auto& d : s.line.droppers) s.state.dropper_force_N.push_back(d.static_tension_N * (1.0 + 0.5 * std::sin(d.x_m)));
+  for (const auto& d : s.line.droppers)
+    s.state.dropper_force_N.push_back(d.static_tension_N * (1.0 + 0.5 * std::sin(d.x_m)));
   // the dropper nearest the head goes slack
   std::size_t nearest = 0;
   for (std::size_t d = 0; d < s.line.droppers.size(); ++d)
-    if (std::abs(s.line.droppers[d].x_m - head_x - 6) < std::abs(s.line.droppers[nearest].x_m - head_x - 6)) nearest = d;
+    if (std::abs(s.line.droppers[d].x_m - head_x - 6) < std::abs(s.line.droppers[nearest].x_m - head_x - 6))
+      nearest = d;
   s.state.dropper_force_N[nearest] = 0.0;
   s.state.pantographs.push_back({"leading", head_x, 0.07, 135.0});
   return s;
@@ -63,14 +66,15 @@ wwtest::Image as_image(const std::vector<std::uint8_t>& bgra, int w, int h) {
 
 int channel_distance(unsigned a, unsigned b) {
   int d = 0;
-  for (int sh : {0, 8, 16}) d = std::max(d, std::abs(static_cast<int>((a >> sh) & 255) - static_cast<int>((b >> sh) & 255)));
+  for (int sh : {0, 8, 16})
+    d = std::max(d, std::abs(static_cast<int>((a >> sh) & 255) - static_cast<int>((b >> sh) & 255)));
   return d;
 }
 }  // namespace
 
 TEST_CASE("render: frame times are k / fps exactly and the count follows from the duration") {
-  const Model m = build_model(load_scene(wwtest::scene_path("en50318_2002_250.toml"),
-                                         {parse_override("run.model=\"stiffness\"")}));
+  const Model m =
+      build_model(load_scene(wwtest::scene_path("en50318_2002_250.toml"), {parse_override("run.model=\"stiffness\"")}));
   // 8.64 s at 30 fps: frames at 0, 1/30, ..., 259/30 = 8.633 s
   CHECK(frame_count(m, 30.0) == 260);
   CHECK(frame_count(m, 25.0) == static_cast<long>(std::floor(m.duration_s() * 25.0 + 1e-9)) + 1);
@@ -181,7 +185,8 @@ TEST_CASE("render: the command writes exactly duration x fps + 1 frames, byte-id
   const std::string dir = wwtest::temp_dir("render_cli");
   const std::string args = "render '" + wwtest::scene_path("en50318_2002_250.toml") +
                            "' --set 'run.model=\"stiffness\"' --set run.end_m=400 --fps 12 --width 320 --height 180 "
-                           "--quiet -o '" + dir;
+                           "--quiet -o '" +
+                           dir;
   REQUIRE(wwtest::run_cli(args + "/a'").code == 0);
   REQUIRE(wwtest::run_cli(args + "/b'").code == 0);
   // from the first support to 400 m at 250 km/h: 5.76 s, frames at k / 12 for k = 0 .. 69
@@ -196,7 +201,8 @@ TEST_CASE("render: the command writes exactly duration x fps + 1 frames, byte-id
   for (const char* f : {"/frame_00000.png", "/frame_00020.png"})
     CHECK(wwtest::read_file(dir + "/a" + f) == wwtest::read_file(dir + "/b" + f));
   // an unknown view or format is bad input
-  auto r = wwtest::run_cli("render '" + wwtest::scene_path("en50318_2002_250.toml") + "' --view sideways -o '" + dir + "/c'");
+  auto r = wwtest::run_cli("render '" + wwtest::scene_path("en50318_2002_250.toml") + "' --view sideways -o '" + dir +
+                           "/c'");
   CHECK(r.code == 2);
   CHECK(r.err.find("--view: error: --view: unknown view 'sideways' (one of follow, overview, perspective)") !=
         std::string::npos);
@@ -210,8 +216,9 @@ TEST_CASE("render: MP4 through ffmpeg and a GIF preview") {
     return;
   }
   const std::string dir = wwtest::temp_dir("render_video");
-  const std::string scene = "'" + wwtest::scene_path("en50318_2002_250.toml") +
-                            "' --set 'run.model=\"stiffness\"' --set run.end_m=400 --fps 5 --width 320 --height 180 --quiet";
+  const std::string scene =
+      "'" + wwtest::scene_path("en50318_2002_250.toml") +
+      "' --set 'run.model=\"stiffness\"' --set run.end_m=400 --fps 5 --width 320 --height 180 --quiet";
   REQUIRE(wwtest::run_cli("render " + scene + " --format mp4 -o '" + dir + "/mp4'").code == 0);
   const std::string mp4 = wwtest::read_file(dir + "/mp4/video.mp4");
   REQUIRE(mp4.size() > 1000);
@@ -238,7 +245,8 @@ TEST_CASE("render: --from draws a simulate --frames folder and refuses one witho
   CHECK(a == b);
   CHECK(a > 50);
   // the same frame from the folder and from a fresh run: the field went through float32 only
-  const wwtest::Image fa = wwtest::load_png(dir + "/a/frame_00030.png"), fb = wwtest::load_png(dir + "/b/frame_00030.png");
+  const wwtest::Image fa = wwtest::load_png(dir + "/a/frame_00030.png"),
+                      fb = wwtest::load_png(dir + "/b/frame_00030.png");
   REQUIRE(fa.rgb.size() == fb.rgb.size());
   long differ = 0;
   for (std::size_t i = 0; i < fa.rgb.size(); ++i) differ += channel_distance(fa.rgb[i], fb.rgb[i]) > 8;
@@ -248,7 +256,8 @@ TEST_CASE("render: --from draws a simulate --frames folder and refuses one witho
   CHECK(r.err.find("frames.bin: error: --from: the folder keeps no wire field at 10 fps") != std::string::npos);
 }
 
-TEST_CASE("render: every model animates: fe and string_modal with their dropper forces, stiffness on its static line", "[slow]") {
+TEST_CASE("render: every model animates: fe and string_modal with their dropper forces, stiffness on its static line",
+          "[slow]") {
   const std::string dir = wwtest::temp_dir("render_models");
   for (const char* model : {"stiffness", "string_modal", "fe"}) {
     INFO(model);
@@ -261,7 +270,8 @@ TEST_CASE("render: every model animates: fe and string_modal with their dropper 
     // droppers off their static colour appear only where the model computes dropper forces
     long loaded = 0;
     for (unsigned c : f.rgb)
-      loaded += channel_distance(c, frame_colour::kDropperLow) < 40 || channel_distance(c, frame_colour::kDropperHigh) < 40;
+      loaded +=
+          channel_distance(c, frame_colour::kDropperLow) < 40 || channel_distance(c, frame_colour::kDropperHigh) < 40;
     if (std::string(model) == "stiffness")
       CHECK(loaded < 30);  // the legend is not drawn either: no dropper forces
     else

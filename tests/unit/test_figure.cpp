@@ -1,8 +1,8 @@
 // The figure layer: nice ticks, where a data point lands, colours, and golden images of fixed
 // synthetic figures (tolerance from rendering-notes.md; regenerate only with
 // WIREWAVE_REGEN_GOLDEN=1 build/wirewave_tests "[golden]").
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>

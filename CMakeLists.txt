@@ -29,11 +29,11 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 if(WIREWAVE_BUILD_VIZ)
   find_package(PkgConfig REQUIRED)
-  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg)
-  pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+  pkg_check_modules(WIREWAVE_CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg)
+  pkg_check_modules(WIREWAVE_PNG REQUIRED IMPORTED_TARGET libpng)
   # OSMesa alone provides the GL symbols: linking libGL too makes glGetString return NULL
   # (rendering-notes.md), so never OpenGL::GL
-  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+  pkg_check_modules(WIREWAVE_OSMESA REQUIRED IMPORTED_TARGET osmesa)
 endif()
 if(WIREWAVE_BUILD_APP)
   find_package(CLI11 REQUIRED)
@@ -62,18 +62,18 @@ if(WIREWAVE_SANITIZE)
 endif()
 
 # version and commit are baked into the binary for run facts
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                 OUTPUT_VARIABLE WIREWAVE_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(NOT WIREWAVE_GIT_COMMIT)
   set(WIREWAVE_GIT_COMMIT "unknown")
 endif()
-configure_file(src/version.cpp.in ${CMAKE_BINARY_DIR}/generated/version.cpp @ONLY)
+configure_file(src/version.cpp.in ${PROJECT_BINARY_DIR}/generated/version.cpp @ONLY)
 
 include(GNUInstallDirs)
 
 # the core library: scene, model, solve, record, metrics, CSV/JSON output (Eigen and toml++, both private)
 add_library(wirewave_core
-  ${CMAKE_BINARY_DIR}/generated/version.cpp
+  ${PROJECT_BINARY_DIR}/generated/version.cpp
   src/base/interrupt.cpp
   src/scene/error.cpp
   src/scene/spec.cpp
@@ -106,11 +106,12 @@ add_library(wirewave_core
   src/io/output_folder.cpp
 )
 add_library(wirewave::core ALIAS wirewave_core)
-set_target_properties(wirewave_core PROPERTIES EXPORT_NAME core)
+# position-independent, so that another project can link it into a shared library or a module
+set_target_properties(wirewave_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
+target_compile_features(wirewave_core PUBLIC cxx_std_17)
 target_include_directories(wirewave_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(wirewave_core PRIVATE Eigen3::Eigen tomlplusplus::tomlplusplus)
-set(wirewave_installed wirewave_core)
 
 # the visualisation library: figures (Cairo, PNG, SVG) and frames (OSMesa), video through ffmpeg
 if(WIREWAVE_BUILD_VIZ)
@@ -126,10 +127,9 @@ if(WIREWAVE_BUILD_VIZ)
     src/render/video.cpp
   )
   add_library(wirewave::viz ALIAS wirewave_viz)
-  set_target_properties(wirewave_viz PROPERTIES EXPORT_NAME viz)
-  target_link_libraries(wirewave_viz PUBLIC wirewave_core PRIVATE Eigen3::Eigen PkgConfig::CAIRO PkgConfig::PNG
-                                                                  PkgConfig::OSMESA)
-  list(APPEND wirewave_installed wirewave_viz)
+  set_target_properties(wirewave_viz PROPERTIES EXPORT_NAME viz POSITION_INDEPENDENT_CODE ON)
+  target_link_libraries(wirewave_viz PUBLIC wirewave_core PRIVATE Eigen3::Eigen PkgConfig::WIREWAVE_CAIRO PkgConfig::WIREWAVE_PNG
+                                                                  PkgConfig::WIREWAVE_OSMESA)
 endif()
 
 if(WIREWAVE_BUILD_APP)
@@ -159,30 +159,37 @@ if(WIREWAVE_BUILD_APP)
     src/cli/cmd_render.cpp
   )
   target_link_libraries(wirewave PRIVATE wirewave_app CLI11::CLI11)
-  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/wirewave)
-  file(CREATE_LINK ${CMAKE_SOURCE_DIR}/scenes ${CMAKE_BINARY_DIR}/share/wirewave/scenes SYMBOLIC)
+  # where an installed executable finds the bundled scenes, relative to itself
+  file(RELATIVE_PATH wirewave_data_from_bin ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/wirewave)
+  target_compile_definitions(wirewave PRIVATE WIREWAVE_DATA_FROM_BIN="${wirewave_data_from_bin}")
+  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/wirewave)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/scenes ${PROJECT_BINARY_DIR}/share/wirewave/scenes SYMBOLIC)
   install(TARGETS wirewave RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
 # install: headers, libraries, bundled scenes and a CMake package (find_package(wirewave),
 # wirewave::core and wirewave::viz)
 include(CMakePackageConfigHelpers)
-install(TARGETS ${wirewave_installed} EXPORT wirewaveTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-# the headers of the installed libraries (report.h and study.h belong to the application)
-set(wirewave_not_installed PATTERN report.h EXCLUDE PATTERN study.h EXCLUDE)
+# one export set per library: a project that uses only the core needs only Eigen and toml++
+install(TARGETS wirewave_core EXPORT wirewaveCoreTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(EXPORT wirewaveCoreTargets NAMESPACE wirewave:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wirewave)
+if(WIREWAVE_BUILD_VIZ)
+  install(TARGETS wirewave_viz EXPORT wirewaveVizTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT wirewaveVizTargets NAMESPACE wirewave:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wirewave)
+endif()
+# the headers of the installed libraries (report.h and study.h belong to the application, the
+# catenary models' interface to the core's inside)
+set(wirewave_not_installed PATTERN report.h EXCLUDE PATTERN study.h EXCLUDE PATTERN catenary_model.h EXCLUDE)
 if(NOT WIREWAVE_BUILD_VIZ)
   list(APPEND wirewave_not_installed PATTERN figure.h EXCLUDE PATTERN plots.h EXCLUDE PATTERN png.h EXCLUDE
        PATTERN render.h EXCLUDE)
 endif()
 install(DIRECTORY include/wirewave DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} ${wirewave_not_installed})
 install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wirewave/scenes)
-install(EXPORT wirewaveTargets NAMESPACE wirewave:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wirewave)
-set(WIREWAVE_WITH_VIZ ${WIREWAVE_BUILD_VIZ})
-configure_package_config_file(cmake/wirewaveConfig.cmake.in ${CMAKE_BINARY_DIR}/wirewaveConfig.cmake
+configure_package_config_file(cmake/wirewaveConfig.cmake.in ${PROJECT_BINARY_DIR}/wirewaveConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wirewave)
-write_basic_package_version_file(${CMAKE_BINARY_DIR}/wirewaveConfigVersion.cmake COMPATIBILITY SameMinorVersion)
-install(FILES ${CMAKE_BINARY_DIR}/wirewaveConfig.cmake ${CMAKE_BINARY_DIR}/wirewaveConfigVersion.cmake
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/wirewaveConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/wirewaveConfig.cmake ${PROJECT_BINARY_DIR}/wirewaveConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wirewave)
 
 if(NOT WIREWAVE_BUILD_TESTS)
@@ -219,11 +226,11 @@ add_executable(wirewave_tests
   tests/render/test_render.cpp
 )
 target_include_directories(wirewave_tests PRIVATE src)
-target_link_libraries(wirewave_tests PRIVATE wirewave_app Catch2::Catch2 Eigen3::Eigen PkgConfig::CAIRO)
+target_link_libraries(wirewave_tests PRIVATE wirewave_app Catch2::Catch2 Eigen3::Eigen PkgConfig::WIREWAVE_CAIRO)
 target_compile_definitions(wirewave_tests PRIVATE
   WIREWAVE_EXE="$<TARGET_FILE:wirewave>"
-  WIREWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  WIREWAVE_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+  WIREWAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  WIREWAVE_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
 add_dependencies(wirewave_tests wirewave)
 # two tiers: `ctest -L fast` for the edit-compile-test loop (under a minute), `-L slow` for the
 # browser, every shipped scene, sweeps, the fuzzer, videos (Catch2 tag [slow]); plain ctest runs both

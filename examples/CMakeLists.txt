@@ -18,7 +18,7 @@ target_link_libraries(run_scene_file PRIVATE wirewave::core)
 
 if(TARGET wirewave_tests)
   add_test(NAME "example: step_with_external_force" COMMAND step_with_external_force)
-  add_test(NAME "example: run_scene_file" COMMAND run_scene_file ${CMAKE_SOURCE_DIR}/scenes/paper_simple_single_250.toml)
+  add_test(NAME "example: run_scene_file" COMMAND run_scene_file ${CMAKE_CURRENT_SOURCE_DIR}/../scenes/paper_simple_single_250.toml)
   set_tests_properties("example: step_with_external_force" PROPERTIES LABELS "slow;example")
   set_tests_properties("example: run_scene_file" PROPERTIES LABELS "fast;example")
 endif()

@@ -28,7 +28,7 @@ HEADER_STAGE = {
     "wirewave": "io",  # the umbrella header of the core library
 }
 root = pathlib.Path(__file__).resolve().parent.parent
-include = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
+include = re.compile(r'^\s*#\s*include\s+(?:"([^"]+)"|<(wirewave/[^>]+)>)', re.M)
 problems = []
 
 
@@ -59,7 +59,8 @@ for f in files:
     if stage not in STAGES:
         problems.append(f"{rel}: in no stage (stages: {', '.join(STAGES)})")
         continue
-    for target in include.findall(f.read_text()):
+    for quoted, angled in include.findall(f.read_text()):
+        target = quoted or angled
         to = stage_of_header(target, f)
         if to is None:
             continue
@@ -68,9 +69,17 @@ for f in files:
         elif STAGES.index(to) > STAGES.index(stage):
             problems.append(f"{rel}: stage {stage} includes {target} of the later stage {to}")
         resolved = (f.parent / target).resolve()
-        if (not target.startswith("wirewave/") and resolved.parent == root / "src" / "model"
+        if (not target.startswith("wirewave/") and (root / "src" / "model") in resolved.parents
                 and stage != "model"):
             problems.append(f"{rel}: includes the model's private header {target} (use model.h / state.h)")
+
+# the examples use only the installed public headers
+NOT_INSTALLED = {"report", "study", "catenary_model"}
+for f in sorted((root / "examples").glob("*.cpp")):
+    for quoted, angled in include.findall(f.read_text()):
+        target = quoted or angled
+        if not target.startswith("wirewave/") or pathlib.Path(target).stem in NOT_INSTALLED:
+            problems.append(f"{f.relative_to(root)}: includes {target}, not an installed public header")
 
 for p in problems:
     print(p)

@@ -1,7 +1,10 @@
 #pragma once
 // Model: everything a run needs, built once from a SceneDesc by build_model() and constant
 // afterwards (it has no setters; copies share the factored parts). What changes lives in State.
+// Threads: the fe and stiffness models may step several States at once on one Model; the
+// string_modal model's point sums reuse work space inside it, so step one State at a time there.
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "wirewave/integrator.h"
@@ -32,6 +35,8 @@ struct LineFacts {
   std::vector<Dropper> droppers;
   /// Dropper lengths come from form-finding (fe): droppers.csv is written.
   bool form_found = false;
+  /// What the catenary's unknowns are ("finite-element unknowns", "string modes", ...).
+  std::string unknowns;
 };
 
 /// A built, checked run: pantograph matrices, the catenary model, time stepping.
@@ -45,7 +50,7 @@ class Model {
   const ChainIntegrator* chain(std::size_t i) const { return chains_[i].get(); }
   /// The linear static catenary (elasticity, influence lines), shared by every model.
   const StaticCatenary& statics() const { return *statics_; }
-  /// The catenary model that run.model names (src/model/catenary_model.h).
+  /// The catenary model that run.model names (wirewave/catenary_model.h).
   const CatenaryModel& catenary() const { return *catenary_; }
   /// Wave facts of the contact wire (paper eq. (8)-(12)).
   const WaveFacts& waves() const { return waves_; }

@@ -163,8 +163,9 @@ SceneDesc load_scene_text(const std::string& text, const std::string& path,
 
 /// Validate and complete a scene built in code exactly as the loader does a file: it is written
 /// as TOML (a key at its default left out; a derived key -- name, run.start_m, run.end_m, the
-/// window, pantograph names -- left out while it holds SceneDesc's initial value) and loaded, so
-/// the checks, messages (located at `origin`:LINE of that text) and defaults are the file's.
+/// window, pantograph names -- left out, to be derived again, while it holds SceneDesc's initial
+/// value or, in a loaded scene, the value the loader derived) and loaded, so the checks, messages
+/// (located at `origin`:LINE of that text) and defaults are the file's.
 /// Throws SceneError. build_model() takes only a scene that came from here or from load_scene.
 SceneDesc finish_scene(const SceneDesc& scene, const std::string& origin = "(scene built in code)");
 
@@ -173,9 +174,6 @@ std::string scene_text(const SceneDesc& scene);
 
 /// True if the scene came from the loader and no key's value changed since.
 bool is_finished(const SceneDesc& scene);
-
-/// The loader's stamp (internal: load_scene and finish_scene call it).
-void stamp_finished(SceneDesc& scene);
 
 /// Markdown reference of every scene key, generated from the spec table.
 std::string scene_reference_markdown();

@@ -64,6 +64,9 @@ class ScratchSlot {
 };
 
 /// The changing part of a run at t_k = k dt. Vectors whose model does not use them stay empty.
+/// Between steps a caller reads any field and sets external_force_N; the other fields are the
+/// run's own (to go back, assign a whole copied State: that also resets the scratch). A State is
+/// stepped by one thread at a time.
 struct State {
   long step = 0;        ///< k
   double time_s = 0.0;  ///< t_k = k dt (computed from k, never accumulated) [s]
@@ -71,8 +74,10 @@ struct State {
   // the pantographs, scene order
   std::vector<ChainState> chains;       ///< per pantograph; empty vectors for a constant force
   std::vector<double> contact_force_N;  ///< per pantograph, at t_k [N] (a constant force: its value)
-  /// Per pantograph, per mass (head first): a force a caller adds for the next step, held constant
-  /// from t_k to t_{k+1} [N, upward]. Empty (the default) means none. Kept until changed.
+  /// Per pantograph, per mass (head first): a force a caller adds for the next step [N, upward],
+  /// entering the chain's equations as its static and aerodynamic loads do (the central
+  /// difference takes the loads at t_k, Newmark at t_{k+1}: a force changed between steps acts
+  /// half a step later in Newmark). Empty (the default) means none. Kept until changed.
   std::vector<std::vector<double>> external_force_N;
 
   // the catenary (shapes per model: see each field)

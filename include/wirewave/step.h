@@ -21,6 +21,8 @@ State initial_state(const Model& model);
 ///  4. commit: the chains, then the catenary; the contact forces of t_{k+1};
 ///  5. check: not a number, or the motion's energy beyond divergence_energy_J(): RunError;
 ///  6. k + 1, t = (k + 1) dt.
+/// Throws std::invalid_argument if State::external_force_N does not fit the pantographs. After a
+/// RunError the State is unspecified (the run diverged: start again from a copy).
 void step(const Model& model, State& state);
 
 /// The energy of the motion: every chain's kinetic and strain energy (with the potential of its
@@ -28,9 +30,9 @@ void step(const Model& model, State& state);
 double energy_J(const Model& model, const State& state);
 
 /// The bound beyond which a run has diverged [J]: every chain's static strain energy plus 100
-/// times the work its static and aerodynamic forces do over one metre (no contact line moves a
-/// metre: uplift stays below 0.3 m), at least 100 J.
-double divergence_energy_J(const Model& model);
+/// times the work its static, aerodynamic and external forces do over one metre (no contact line
+/// moves a metre: uplift stays below 0.3 m), at least 100 J.
+double divergence_energy_J(const Model& model, const State& state);
 
 /// The wire field now, at the catenary model's stations (Recording::field_x_m).
 WireSnapshot wire_field(const Model& model, const State& state);

@@ -56,8 +56,8 @@ int check(const SceneArgs& args) {
   int chain_dofs = 0;
   for (const auto& p : m.pantographs()) chain_dofs += p.n_masses;
   std::printf("unknowns         %d (%s %d, pantographs %d; static catenary %d on %zu stations)\n", m.dofs(),
-              scene.run.model == ModelKind::StringModal ? "string modes" : "catenary", m.dofs() - chain_dofs,
-              chain_dofs, m.statics().dofs(), m.statics().mesh().x_m.size());
+              m.line().unknowns.c_str(), m.dofs() - chain_dofs, chain_dofs, m.statics().dofs(),
+              m.statics().mesh().x_m.size());
   for (const auto& p : m.pantographs()) {
     std::printf("pantograph       %s: %s, offset %.1f m, F0 %.1f N", p.name.c_str(),
                 p.constant_force ? "constant force" : "lumped", p.offset_m, p.static_force_N);

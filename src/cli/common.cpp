@@ -20,7 +20,8 @@ namespace wirewave::cli {
 
 // the bundled scenes, found from where the executable is: WIREWAVE_DATA_DIR if set, else
 // <exe dir>/share/wirewave (the build tree links the source's scenes there), else
-// <exe dir>/../share/wirewave (an install); shown as the real path (links resolved)
+// <exe dir>/WIREWAVE_DATA_FROM_BIN (an install: bin -> share/wirewave as configured); shown as
+// the real path (links resolved)
 std::string scenes_dir() {
   namespace fs = std::filesystem;
   std::vector<fs::path> candidates;
@@ -29,7 +30,7 @@ std::string scenes_dir() {
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
     candidates.push_back(exe.parent_path() / "share" / "wirewave");
-    candidates.push_back(exe.parent_path().parent_path() / "share" / "wirewave");
+    candidates.push_back((exe.parent_path() / WIREWAVE_DATA_FROM_BIN).lexically_normal());
   }
   for (const auto& c : candidates)
     if (fs::is_directory(c / "scenes", ec)) return fs::weakly_canonical(c / "scenes", ec).string();

@@ -269,6 +269,7 @@ class FeModel final : public CatenaryModel {
     line.station_x_m = fe_->mesh().x_m;
     line.contact_height_m = fe_->contact_height_m();
     line.form_found = true;
+    line.unknowns = "catenary";
     for (const auto& d : fe_->droppers())
       line.droppers.push_back({d.span, d.position_m, d.length_m, d.static_tension_N});
   }

@@ -34,7 +34,10 @@ class StiffnessModel final : public CatenaryModel {
   std::string divergence_remedy(const Model&) const override {
     return "reduce run.time_step_s or use run.integrator = \"newmark\"";
   }
-  void line_facts(LineFacts& line) const override { line.station_x_m = statics_->mesh().x_m; }
+  void line_facts(LineFacts& line) const override {
+    line.station_x_m = statics_->mesh().x_m;
+    line.unknowns = "catenary";
+  }
   std::unique_ptr<StepBuffers> make_scratch(const Model&) const override { return std::make_unique<StepBuffers>(); }
 
   // start from static equilibrium on the wire

@@ -118,6 +118,7 @@ class StringModalModel final : public CatenaryModel {
 
   void line_facts(LineFacts& line) const override {
     line.station_x_m = statics_->mesh().x_m;
+    line.unknowns = "string modes";
     for (const auto& d : sm_.droppers) {
       LineFacts::Dropper f;
       f.static_tension_N = d.static_tension_N;

@@ -2,11 +2,13 @@
 // as the TOML text a user would write (every key through the spec table, those at their default
 // left out), and that text is loaded: the same checks, messages and derived defaults as a file.
 // The loaded scene carries a fingerprint of its values, which build_model() checks.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <sstream>
 
+#include "finish.h"
 #include "spec.h"
 #include "wirewave/scene.h"
 
@@ -84,6 +86,25 @@ bool applies(const spec::KeySpec& k, const SceneDesc& s, int index) {
   return false;
 }
 
+// whether a derived key (a default described, not given: name, run.start_m, the window, ...) is
+// left for the loader to derive again: in a loaded scene, while it still holds the value the
+// loader derived (value_text, as the loader printed it); in a scene built in code, while it holds
+// SceneDesc's initial value
+bool rederive(const spec::KeySpec& k, const SceneDesc& s, const SceneDesc& blank, int index, const std::string& key,
+              const spec::Value& v) {
+  if (s.validated_fingerprint == 0) return same(k, v, k.get(blank, index));
+  if (std::find(s.defaulted_keys.begin(), s.defaulted_keys.end(), key) == s.defaulted_keys.end()) return false;
+  if (same(k, v, k.get(blank, index))) return true;
+  const auto it = s.value_text.find(key);
+  if (it == s.value_text.end()) return false;
+  std::ostringstream printed;
+  if (k.type == spec::ValueType::String)
+    printed << '"' << v.text << '"';
+  else
+    printed << v.number;
+  return printed.str() == it->second;
+}
+
 // the scene as TOML: root keys dotted, then one [[pantograph]] table each, then [provenance];
 // `all` writes every applicable key (for the fingerprint), else those a user would have to write
 std::string scene_toml(const SceneDesc& s, bool all) {
@@ -100,7 +121,8 @@ std::string scene_toml(const SceneDesc& s, bool all) {
       const spec::Value v = k.get(s, index);
       if (!all) {
         if (k.default_value && same(k, v, *k.default_value)) continue;
-        if (!k.default_value && !k.default_note.empty() && same(k, v, k.get(blank, index))) continue;
+        const std::string key = per_pan ? "pantograph[" + std::to_string(i) + "]" + k.key.substr(12) : k.key;
+        if (!k.default_value && !k.default_note.empty() && rederive(k, s, blank, index, key, v)) continue;
       }
       if (per_pan)
         pan[static_cast<std::size_t>(i)] << k.key.substr(13) << " = " << toml_value(k, v) << "\n";

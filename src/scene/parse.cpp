@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "finish.h"
 #include "spec.h"
 #include "toml_file.h"
 #include "validate.h"

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "wirewave/catenary_model.h"
 #include "wirewave/error.h"
@@ -15,6 +17,20 @@ namespace {
 // how often the energy bound is checked: an unstable step grows the energy by orders of
 // magnitude within a few steps, and a number that is not finite is caught at every step
 constexpr long kEnergyCheckEvery = 128;
+
+// the caller's forces fit the pantographs: one list per pantograph at most, one force per mass
+// at most, none on a constant force (it has no masses)
+void check_external_forces(const Model& m, const State& s) {
+  if (s.external_force_N.size() > m.pantographs().size())
+    throw std::invalid_argument("State::external_force_N has " + std::to_string(s.external_force_N.size()) +
+                                " lists for " + std::to_string(m.pantographs().size()) + " pantographs");
+  for (std::size_t i = 0; i < s.external_force_N.size(); ++i) {
+    const std::size_t n = s.external_force_N[i].size(), masses = static_cast<std::size_t>(m.pantographs()[i].n_masses);
+    if (n > masses)
+      throw std::invalid_argument("State::external_force_N[" + std::to_string(i) + "] has " + std::to_string(n) +
+                                  " forces for a pantograph of " + std::to_string(masses) + " masses");
+  }
+}
 
 // the contact points of pantograph i for this step, with the caller's force on its masses
 void contacts_with_external_force(const CatenaryModel& cat, const Model& m, State& s, std::size_t i, ContactPoint& now,
@@ -43,6 +59,7 @@ void step(const Model& m, State& s) {
   const CatenaryModel& cat = m.catenary();
   StepBuffers& buf = scratch_of<StepBuffers>(cat, m, s);
   const std::size_t n_pan = m.pantographs().size();
+  if (!s.external_force_N.empty()) check_external_forces(m, s);
   ContactPoint now, next;
   if (cat.coupling() == Coupling::Joint) {
     // 1. predict: the catenary's free motion to t_{k+1}
@@ -94,7 +111,7 @@ void step(const Model& m, State& s) {
       throw diverged(m, t_next, o.str());
     }
   if ((s.step + 1) % kEnergyCheckEvery == 0 || s.step + 1 == m.steps()) {
-    const double e = energy_J(m, s), bound = divergence_energy_J(m);
+    const double e = energy_J(m, s), bound = divergence_energy_J(m, s);
     if (!std::isfinite(e) || std::abs(e) > bound) {
       std::ostringstream o;
       o << "the energy of the motion, " << e << " J, is beyond the bound of " << bound << " J";
@@ -114,12 +131,15 @@ double energy_J(const Model& m, const State& s) {
   return e;
 }
 
-double divergence_energy_J(const Model& m) {
+double divergence_energy_J(const Model& m, const State& s) {
   double bound = 0;
   for (std::size_t i = 0; i < m.pantographs().size(); ++i) {
     const auto& p = m.pantographs()[i];
     if (const ChainIntegrator* chain = m.chain(i)) bound += chain->static_energy_J();
-    bound += 100.0 * (std::abs(p.static_force_N) + std::abs(p.aero_force_N(m.scene().run.speed_kmh))) * 1.0;
+    double forces = std::abs(p.static_force_N) + std::abs(p.aero_force_N(m.scene().run.speed_kmh));
+    if (i < s.external_force_N.size())
+      for (double f : s.external_force_N[i]) forces += std::abs(f);
+    bound += 100.0 * forces * 1.0;  // [J]: the forces over one metre, 100 times
   }
   return std::max(bound, 100.0);
 }

@@ -150,6 +150,12 @@ TEST_CASE("a run that diverges says so: the energy bound, and a number that is n
     CHECK_THROWS_AS(step(m, nan_state), RunError);
     CHECK(nan_state.step == 0);
     // and a healthy run is below the bound all along
-    CHECK(std::abs(energy_J(m, initial_state(m))) < divergence_energy_J(m));
+    CHECK(std::abs(energy_J(m, initial_state(m))) < divergence_energy_J(m, initial_state(m)));
+    // forces that do not fit the pantograph are refused, not ignored
+    State wrong = initial_state(m);
+    wrong.external_force_N = {{1.0, 2.0, 3.0}};  // two masses
+    CHECK_THROWS_AS(step(m, wrong), std::invalid_argument);
+    wrong.external_force_N = {{1.0}, {1.0}};  // one pantograph
+    CHECK_THROWS_AS(step(m, wrong), std::invalid_argument);
   }
 }

@@ -78,6 +78,16 @@ TEST_CASE("finish_scene: a scene changed after validation is refused until valid
   s.run.speed_kmh = 320.0;
   CHECK_THROWS_AS(build_model(s), std::invalid_argument);
   CHECK_NOTHROW(build_model(finish_scene(s)));
+  // derived keys follow a change: a longer line ends on its own last support
+  SceneDesc longer = load_scene(wwtest::scene_path("paper_simple_single_250.toml"));
+  const double old_end = longer.run.end_m;
+  longer.catenary.span_count += 4;
+  const SceneDesc refinished = finish_scene(longer);
+  CHECK(refinished.run.end_m > old_end);
+  CHECK(refinished.run.end_m ==
+        Approx(load_scene(wwtest::scene_path("paper_simple_single_250.toml"),
+                          {{"catenary.span_count", std::to_string(longer.catenary.span_count), ""}})
+                   .run.end_m));
   // a shipped scene passes through unchanged: finish_scene is the loader's fixed point
   const SceneDesc a = load_scene(wwtest::scene_path("paper_stitched_single_250.toml"));
   CHECK(scene_text(finish_scene(a)) == scene_text(a));

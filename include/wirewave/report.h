@@ -66,7 +66,7 @@ ReportAnimation write_report_animation(const std::string& dir, const Model& mode
 /// Makes the animation inside the report's (temporary) folder.
 using AnimationMaker = std::function<ReportAnimation(const std::string& dir)>;
 
-/// Write the report into `dir` (atomically: a failure leaves a previous report intact); with
+/// Write the report into `dir` (all or nothing: a failure leaves a previous report intact); with
 /// `compared` not empty it holds a model comparison section (table and overlaid forces); with
 /// `animation` it embeds the video, its GIF fallback and the key frames. `inputs` are the run's
 /// input files and folders, which the report folder may not contain (output_folder.h).

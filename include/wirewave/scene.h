@@ -169,6 +169,11 @@ SceneDesc load_scene_text(const std::string& text, const std::string& path,
 /// Throws SceneError. build_model() takes only a scene that came from here or from load_scene.
 SceneDesc finish_scene(const SceneDesc& scene, const std::string& origin = "(scene built in code)");
 
+/// A string quoted for JSON and TOML alike (the one escaper of both): " \ newline, return and tab
+/// escaped, every other control character (DEL included), < > and & as \u00XX, so the text is
+/// valid in either and safe inside HTML.
+std::string quoted_string(const std::string& text);
+
 /// The scene as the TOML text finish_scene loads (keys at their default left out).
 std::string scene_text(const SceneDesc& scene);
 

@@ -48,46 +48,7 @@ std::string validation_json(const std::vector<ValidatedCase>& cases) {
   return json.str();
 }
 
-std::string json_string(const std::string& s) {
-  std::string o = "\"";
-  for (unsigned char ch : s) {
-    switch (ch) {
-      case '"':
-        o += "\\\"";
-        break;
-      case '\\':
-        o += "\\\\";
-        break;
-      case '\n':
-        o += "\\n";
-        break;
-      case '\r':
-        o += "\\r";
-        break;
-      case '\t':
-        o += "\\t";
-        break;
-      case '<':
-        o += "\\u003c";
-        break;  // safe to embed in HTML
-      case '>':
-        o += "\\u003e";
-        break;
-      case '&':
-        o += "\\u0026";
-        break;
-      default:
-        if (ch < 0x20) {
-          char b[8];
-          std::snprintf(b, sizeof b, "\\u%04x", ch);
-          o += b;
-        } else {
-          o += static_cast<char>(ch);
-        }
-    }
-  }
-  return o + "\"";
-}
+std::string json_string(const std::string& s) { return quoted_string(s); }
 
 std::string series_csv(const Recording& rec, const std::vector<std::vector<double>>& filtered) {
   std::string out = "time_s";

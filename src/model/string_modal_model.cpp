@@ -80,7 +80,7 @@ struct StringScratch : StepBuffers {
   std::vector<std::vector<double>> point_shape;  // per head: sin(k pi x / L)
   std::vector<double> wire_under_head, wire_at_point;
   std::vector<double> f_contact, f_messenger;  // modal forces of the step
-  std::vector<double> spring_u, window_uplift, q_next;
+  std::vector<double> spring_u;
 };
 
 class StringModalModel final : public CatenaryModel {
@@ -135,7 +135,6 @@ class StringModalModel final : public CatenaryModel {
     w->f_contact.assign(n, 0.0);
     w->f_messenger.assign(static_cast<std::size_t>(sm_.messenger.modes), 0.0);
     w->spring_u.assign(std::max(sm_.steady_arms.size(), sm_.messenger_supports.size()), 0.0);
-    w->window_uplift.assign(points_->window.size(), 0.0);
     return w;
   }
 
@@ -231,10 +230,9 @@ class StringModalModel final : public CatenaryModel {
     return w.wire_at_point[i] + sm_.contact_residual_at(m.position_at_step_m(i, s.step)) * s.contact_force_N[i];
   }
 
-  void support_uplift_m(const Model& m, const State& s, std::vector<double>& out) const override {
-    StringScratch& w = scratch_of<StringScratch>(*this, m, s);
-    points_->window.evaluate(s.wire.data(), w.window_uplift.data());
-    out = w.window_uplift;
+  void support_uplift_m(const Model&, const State& s, std::vector<double>& out) const override {
+    out.resize(points_->window.size());
+    points_->window.evaluate(s.wire.data(), out.data());
   }
 
   // the wire field on the static model's stations: both strings' modes summed there exactly, by

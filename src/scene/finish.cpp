@@ -28,28 +28,10 @@ std::string exact_number(double x, bool is_float) {
   return s;
 }
 
-// a TOML basic string
-std::string quoted(const std::string& text) {
-  std::string out = "\"";
-  for (unsigned char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += static_cast<char>(c);
-    } else if (c < 0x20 || c == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  return out + "\"";
-}
-
 std::string toml_value(const spec::KeySpec& k, const spec::Value& v) {
   switch (k.type) {
     case spec::ValueType::String:
-      return quoted(v.text);
+      return quoted_string(v.text);
     case spec::ValueType::Int:
       return exact_number(v.number, false);
     case spec::ValueType::Float:
@@ -134,7 +116,7 @@ std::string scene_toml(const SceneDesc& s, bool all) {
   for (auto& p : pan) out += "\n[[pantograph]]\n" + p.str();
   if (!s.provenance.empty()) {
     out += "\n[provenance]\n";
-    for (const auto& [key, text] : s.provenance) out += quoted(key) + " = " + quoted(text) + "\n";
+    for (const auto& [key, text] : s.provenance) out += quoted_string(key) + " = " + quoted_string(text) + "\n";
   }
   return out;
 }
@@ -150,6 +132,39 @@ std::uint64_t fingerprint(const SceneDesc& s) {
 }
 
 }  // namespace
+
+std::string quoted_string(const std::string& text) {
+  std::string out = "\"";
+  for (unsigned char c : text) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      default:
+        // control characters (TOML refuses them raw, DEL included) and < > & (safe inside HTML)
+        if (c < 0x20 || c == 0x7f || c == '<' || c == '>' || c == '&') {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          out += buf;
+        } else {
+          out += static_cast<char>(c);
+        }
+    }
+  }
+  return out + "\"";
+}
 
 SceneDesc finish_scene(const SceneDesc& scene, const std::string& origin) {
   return load_scene_text(scene_toml(scene, false), origin);

@@ -108,3 +108,16 @@ TEST_CASE("SceneDesc's initial values are the spec table's defaults (one place f
   INFO("keys whose C++ initial value is not the spec default: " << wwtest::join_lines(differ));
   CHECK(differ.empty());
 }
+
+TEST_CASE("quoted_string: one escaper whose text reads back the same in TOML (JSON uses it too)") {
+  // quotes, backslashes, newlines, DEL (which TOML refuses raw) and HTML's < > &
+  const std::string name = std::string("a\"b\\c\nd\te") + '\x7f' + "<&>\x01";
+  SceneDesc raw = scene_in_code();
+  raw.name = name;
+  const SceneDesc s = finish_scene(raw);
+  CHECK(s.name == name);
+  const std::string q = quoted_string(name);
+  CHECK(q.find('\x7f') == std::string::npos);
+  CHECK(q.find('<') == std::string::npos);
+  CHECK(q.find('\n') == std::string::npos);
+}

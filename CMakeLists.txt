@@ -251,6 +251,7 @@ add_executable(wirewave_tests
   tests/cli/test_refusals.cpp
   tests/cli/test_fuzz.cpp
   tests/cli/test_readback.cpp
+  tests/cli/test_new_user.cpp
   tests/render/test_render.cpp
 )
 target_include_directories(wirewave_tests PRIVATE src)

@@ -132,4 +132,9 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget = {});
 /// below it the run is refused, below twice it there is a warning.
 inline constexpr double kMinStepsPerContactPeriod = 10.0;
 
+/// The coarsest time step the fe model's convergence study found converged (docs/validation.md:
+/// halving 0.5 ms moves no EN 50318 statistic by 1 %, while 1 ms moves the 300 km/h actual
+/// minimum by 1.7 %); a coarser step gets a warning, not a refusal.
+inline constexpr double kFeConvergedStepS = 5e-4;
+
 }  // namespace wirewave

@@ -123,6 +123,12 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
                             fmt(period_s / (2 * kMinStepsPerContactPeriod)) + " s would not)");
   }
 
+  // fe: a step coarser than the converged one runs, but its statistics are not converged
+  if (fe && m.time_step_s_ > kFeConvergedStepS * (1 + 1e-9))
+    m.warnings_.push_back("run.time_step_s: " + fmt(m.time_step_s_) + " s is coarser than " + fmt(kFeConvergedStepS) +
+                          " s, the step the fe convergence study found converged (docs/validation.md: 1e-3 s moves "
+                          "the EN 50318 300 km/h actual minimum by 1.7 %), so the statistics may not be converged");
+
   // time stepping: positions are start + v t_k, t_k = k dt, never accumulated
   const double v = scene.run.speed_m_s();
   m.steps_ = std::max(1L, std::lround((scene.run.end_m - scene.run.start_m) / v / m.time_step_s_));

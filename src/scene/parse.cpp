@@ -2,6 +2,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -238,6 +239,34 @@ std::string too_deep_message() {
          " levels of table-header parts, dotted-key parts, arrays and inline tables; a scene needs 5)";
 }
 
+// for a syntax error on a line "key = word" (a bare word where a value belongs), the hint that
+// strings need quotes, with the line as it should be; "" for any other line
+std::string unquoted_string_hint(std::string_view text, int line) {
+  std::size_t start = 0;
+  for (int l = 1; l < line && start != std::string_view::npos; ++l) {
+    start = text.find('\n', start);
+    if (start != std::string_view::npos) ++start;
+  }
+  if (start == std::string_view::npos || line < 1) return std::string();
+  std::string_view s = text.substr(start, std::min<std::size_t>(text.find('\n', start) - start, 300));
+  auto trim = [](std::string_view v) {
+    const auto b = v.find_first_not_of(" \t\r"), e = v.find_last_not_of(" \t\r");
+    return b == std::string_view::npos ? std::string_view() : v.substr(b, e - b + 1);
+  };
+  const std::size_t eq = s.find('=');
+  if (eq == std::string_view::npos) return std::string();
+  const std::string_view key = trim(s.substr(0, eq));
+  std::string_view value = s.substr(eq + 1);
+  value = trim(value.substr(0, value.find('#')));
+  const bool word = !value.empty() && (std::isalpha(static_cast<unsigned char>(value[0])) || value[0] == '_') &&
+                    std::all_of(value.begin(), value.end(), [](char c) {
+                      return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+                    });
+  if (key.empty() || !word || value == "true" || value == "false" || value == "inf" || value == "nan")
+    return std::string();
+  return "; strings need quotes: write " + spec::echo(key) + " = \"" + spec::echo(value) + "\"";
+}
+
 // the size of a stream whose end was not read
 constexpr std::uintmax_t kUnknownSize = UINTMAX_MAX;
 
@@ -264,7 +293,8 @@ class Loader {
   std::set<std::string> overridden_;  // keys set by --set
   std::vector<SceneProblem> problems_;
   std::vector<Given> given_;
-  std::set<std::string> seen_;  // every leaf key met, valid or not (so it is not also "missing")
+  std::set<std::string> seen_;     // every leaf key met, valid or not (so it is not also "missing")
+  std::set<std::string> refused_;  // keys whose value was refused: the keys they gate are not judged
   SceneDesc desc_;
   toml::table root_;
 
@@ -298,6 +328,7 @@ class Loader {
   void provenance(const toml::table& top);
   bool convert(const KeySpec& k, const std::string& key, const toml::node& node, SourceLoc loc, Value& out);
   bool gate_applies(const KeySpec& k, int index) const;
+  bool gate_refused(const KeySpec& k, int index) const;
   void fill_missing();
 };
 
@@ -308,8 +339,12 @@ void Loader::apply_override(const Override& o) {
     problem(here, o.key, o.error);
     return;
   }
-  // the value: one TOML value, nested no deeper than a file may be
-  const std::string text = "v = " + o.value;
+  // the value: one TOML value, nested no deeper than a file may be; for a string key, a bare
+  // word is that string (run.model=fe), as a shell makes typing the quotes awkward
+  const KeySpec* target = spec::find(spec::normalize(o.key));
+  const bool bare_string = target && target->type == ValueType::String && !o.value.empty() && o.value.front() != '"' &&
+                           o.value.front() != '\'';
+  const std::string text = "v = " + (bare_string ? quoted_string(o.value) : o.value);
   if (NestingScan(text).too_deep()) {
     problem(here, o.key, "the value is " + too_deep_message());
     return;
@@ -380,7 +415,12 @@ void Loader::apply_override(const Override& o) {
     } else {
       if (!n) n = &t->insert_or_assign(name, toml::table{}).first->second;
       if (!n->is_table()) {
-        problem(here, o.key, name + " is not a table");
+        // [[pantograph]] is an array of tables: say the indexed path
+        const std::string rest = o.key.substr(o.key.find('.') + 1);
+        problem(here, o.key,
+                n->is_array_of_tables() && i == 0
+                    ? name + " is an array of tables, numbered from 0 (write " + name + "[0]." + rest + ")"
+                    : name + " is not a table");
         return;
       }
       t = n->as_table();
@@ -485,7 +525,10 @@ void Loader::leaf(const std::string& key, const toml::node& node) {
     return;
   }
   Value v;
-  if (!convert(*k, key, node, loc, v)) return;
+  if (!convert(*k, key, node, loc, v)) {
+    refused_.insert(key);
+    return;
+  }
   k->set(desc_, index, v);
   desc_.locations[key] = loc;
   desc_.value_text[key] = spec::value_text(*k, v);
@@ -527,7 +570,10 @@ bool Loader::convert(const KeySpec& k, const std::string& key, const toml::node&
       }
       out.text = s->get();
       if (!k.choices.empty() && std::find(k.choices.begin(), k.choices.end(), out.text) == k.choices.end()) {
-        problem(loc, key, "\"" + spec::echo(out.text) + "\" is not allowed" + allowed);
+        const std::string near = spec::closest_choice(k, out.text);
+        problem(loc, key,
+                "\"" + spec::echo(out.text) + "\" is not allowed" +
+                    (near.empty() ? allowed : " (did you mean \"" + near + "\"? " + spec::describe_allowed(k) + ")"));
         return false;
       }
       if (k.max_bytes && out.text.size() > k.max_bytes) {
@@ -538,6 +584,12 @@ bool Loader::convert(const KeySpec& k, const std::string& key, const toml::node&
     }
     case ValueType::Int: {
       auto i = node.as_integer();
+      const auto* f = node.as_floating_point();
+      if (!i && f && std::isfinite(f->get())) {
+        shown << f->get();
+        problem(loc, key, shown.str() + " is not an integer" + allowed);
+        return false;
+      }
       if (!i) {
         problem(loc, key, std::string("expected an integer, got ") + type_name(node) + allowed);
         return false;
@@ -675,9 +727,20 @@ bool Loader::gate_applies(const KeySpec& k, int index) const {
   return std::find(k.gate_values.begin(), k.gate_values.end(), value) != k.gate_values.end();
 }
 
+// whether the key gating k had its value refused: then whether k applies is unknown, and a
+// "not used" or "missing" about k would only repeat that one problem
+bool Loader::gate_refused(const KeySpec& k, int index) const {
+  if (k.gate_key.empty()) return false;
+  std::string gate = k.gate_key;
+  if (index >= 0 && gate.compare(0, 12, "pantograph[]") == 0)
+    gate = "pantograph[" + std::to_string(index) + "]" + gate.substr(12);
+  return refused_.count(gate) > 0;
+}
+
 // defaults for absent keys, "missing" for required ones, "not used" for gated-off ones
 void Loader::fill_missing() {
   for (const auto& g : given_) {
+    if (gate_refused(*g.spec, g.index)) continue;
     if (!gate_applies(*g.spec, g.index)) {
       std::string values;
       for (const auto& v : g.spec->gate_values) values += (values.empty() ? "" : ", ") + v;
@@ -692,7 +755,7 @@ void Loader::fill_missing() {
     int n = per_pan ? static_cast<int>(desc_.pantographs.size()) : 1;
     for (int i = 0; i < n; ++i) {
       std::string key = per_pan ? "pantograph[" + std::to_string(i) + "]" + k.key.substr(12) : k.key;
-      if (seen_.count(key) || !gate_applies(k, per_pan ? i : -1)) continue;
+      if (seen_.count(key) || gate_refused(k, per_pan ? i : -1) || !gate_applies(k, per_pan ? i : -1)) continue;
       bool required = k.gate_key.empty() ? (!k.default_value && k.default_note.empty()) : k.required_when_gated;
       if (required) {
         // at its table, or the innermost one the file has, or the file's first line
@@ -771,8 +834,9 @@ SceneDesc Loader::run(const std::string& text, const std::vector<Override>& over
   try {
     root_ = toml::parse(std::string_view(text), std::string_view(file_));
   } catch (const toml::parse_error& e) {
-    problem({file_, static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column)}, "(syntax)",
-            std::string(e.description()) + " (the file must be valid TOML)");
+    const int line = static_cast<int>(e.source().begin.line);
+    problem({file_, line, static_cast<int>(e.source().begin.column)}, "(syntax)",
+            std::string(e.description()) + " (the file must be valid TOML" + unquoted_string_hint(text, line) + ")");
     fail();
   }
   for (const auto& o : overrides) apply_override(o);
@@ -866,8 +930,10 @@ toml::table parse_toml_text(const std::string& text, const std::string& path, co
   try {
     return toml::parse(std::string_view(text), std::string_view(path));
   } catch (const toml::parse_error& e) {
-    throw scene_error({path, static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column)},
-                      "(syntax)", std::string(e.description()) + " (the " + what + " file must be valid TOML)");
+    const int line = static_cast<int>(e.source().begin.line);
+    throw scene_error({path, line, static_cast<int>(e.source().begin.column)}, "(syntax)",
+                      std::string(e.description()) + " (the " + what + " file must be valid TOML" +
+                          unquoted_string_hint(text, line) + ")");
   }
 }
 

@@ -617,6 +617,20 @@ std::string closest_section(const std::string& normalized_table) {
   return best_d <= 3 ? best : std::string();
 }
 
+std::string closest_choice(const KeySpec& k, const std::string& value) {
+  if (value.size() > 2 * longest_key()) return std::string();
+  std::string best;
+  std::size_t best_d = static_cast<std::size_t>(-1);
+  for (const auto& c : k.choices) {
+    const std::size_t d = edit_distance(value, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  return best_d <= std::max<std::size_t>(2, value.size() / 3) ? best : std::string();
+}
+
 std::string describe_allowed(const KeySpec& k) {
   std::ostringstream o;
   if (k.type == ValueType::String) {

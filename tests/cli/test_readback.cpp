@@ -96,7 +96,7 @@ TEST_CASE("readback: render --fps/--width/--height are scene keys: bad values ex
       {"--fps 1e9", "--fps: error: render.fps: 1000000000 is out of range (an integer >= 1 and <= 240 1/s)"},
       {"--fps 0", "--fps: error: render.fps: 0 is out of range (an integer >= 1 and <= 240 1/s)"},
       {"--fps -1", "--fps: error: render.fps: -1 is out of range (an integer >= 1 and <= 240 1/s)"},
-      {"--fps 12.5", "--fps: error: render.fps: expected an integer, got a number (an integer >= 1 and <= 240 1/s)"},
+      {"--fps 12.5", "--fps: error: render.fps: 12.5 is not an integer (an integer >= 1 and <= 240 1/s)"},
       {"--fps abc", "--fps: error: render.fps: cannot read 'abc' as a TOML value"},
       {"--width -2", "--width: error: render.width_px: -2 is out of range (an integer >= 16 and <= 7680 px)"},
       {"--width 100000 --height 100000",

@@ -259,7 +259,7 @@ TEST_CASE("every class of bad input is reported with its location, key and what 
     auto ps = problems_of(ok + "[run]\nspeed_kmh = \"fast\"\nmodel = \"fem\"\nelement_length_m = -1.0\nmodle = 1\n");
     INFO(dump(ps));
     CHECK(has(ps, "run.speed_kmh", "expected a number, got a string"));
-    CHECK(has(ps, "run.model", "is not allowed (one of \"stiffness\", \"string_modal\", \"fe\")"));
+    CHECK(has(ps, "run.model", "is not allowed (did you mean \"fe\"? one of \"stiffness\", \"string_modal\", \"fe\")"));
     CHECK(has(ps, "run.element_length_m", "out of range (a number >= 0.01 and <= 5 m)"));
     CHECK(has(ps, "run.modle", "unknown key (did you mean run.model?)"));
     CHECK(ps.size() == 4);
@@ -269,7 +269,7 @@ TEST_CASE("every class of bad input is reported with its location, key and what 
   }
   SECTION("integers where an integer is required") {
     auto ps = problems_of(ok + "[render]\nfps = 29.97\n");
-    CHECK(has(ps, "render.fps", "expected an integer"));
+    CHECK(has(ps, "render.fps", "29.97 is not an integer"));
   }
   SECTION("unknown table with a hint") {
     auto ps = problems_of(ok + "[catenary.contact_wir]\ntension_N = 1.0\n");

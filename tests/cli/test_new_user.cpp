@@ -1,0 +1,113 @@
+// What a new user tripped over on the command line: bare words for strings, "did you mean" for
+// values, no follow-on errors, the indexed pantograph path, a quiet check, model-specific check
+// output, and the fe time-step warning. Each test fails without its fix.
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <string>
+
+#include "../helpers.h"
+
+namespace {
+
+const std::string kScene = wwtest::scene_path("en50318_2002_250.toml");
+
+std::string written(const std::string& dir, const std::string& name, const std::string& text) {
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+// the shipped scene's text with one line replaced
+std::string scene_with(const std::string& file, const std::string& from, const std::string& to) {
+  std::string text = wwtest::read_file(wwtest::scene_path(file));
+  const auto at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  return text.replace(at, from.size(), to);
+}
+
+}  // namespace
+
+TEST_CASE("new user: a bare word for a string key on --set is that string") {
+  auto r = wwtest::run_cli("check -q '" + kScene + "' --set run.model=stiffness --set pantograph[0].name=front");
+  INFO(r.err);
+  CHECK(r.code == 0);
+  CHECK(r.err.empty());
+  // a bare word still gets the key's allowed values when it is not one of them
+  auto bad = wwtest::run_cli("check -q '" + kScene + "' --set run.model=feh");
+  CHECK(bad.code == 2);
+  CHECK(bad.err.find("run.model: \"feh\" is not allowed (did you mean \"fe\"?") != std::string::npos);
+  // a number key is not quoted behind the user's back
+  auto num = wwtest::run_cli("check -q '" + kScene + "' --set run.speed_kmh=fast");
+  CHECK(num.code == 2);
+  CHECK(num.err.find("run.speed_kmh: cannot read 'fast' as a TOML value") != std::string::npos);
+}
+
+TEST_CASE("new user: an unquoted string in a file gets the hint that strings need quotes") {
+  const std::string dir = wwtest::temp_dir("unquoted");
+  auto r = wwtest::run_cli(
+      "check '" + written(dir, "s.toml", scene_with("en50318_2002_250.toml", "\nmodel = \"fe\"", "\nmodel = fe")) +
+      "'");
+  CHECK(r.code == 2);
+  CHECK(r.err.find("strings need quotes: write model = \"fe\"") != std::string::npos);
+}
+
+TEST_CASE("new user: pantograph.KEY on --set suggests pantograph[0].KEY") {
+  auto r = wwtest::run_cli("check '" + kScene + "' --set pantograph.static_force_N=80");
+  CHECK(r.code == 2);
+  CHECK(r.err.find("pantograph is an array of tables, numbered from 0 (write pantograph[0].static_force_N)") !=
+        std::string::npos);
+}
+
+TEST_CASE("new user: a misspelt value gets did-you-mean and no follow-on errors about the keys it gates") {
+  const std::string dir = wwtest::temp_dir("misspelt-kind");
+  const std::string scene =
+      written(dir, "s.toml", scene_with("stitched_350.toml", "kind = \"stitched\"", "kind = \"stiched\""));
+  auto r = wwtest::run_cli("check '" + scene + "'");
+  INFO(r.err);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("catenary.kind: \"stiched\" is not allowed (did you mean \"stitched\"?") != std::string::npos);
+  // the stitch-wire keys it gates are not reported as "not used"
+  CHECK(r.err.find("not used") == std::string::npos);
+  CHECK(wwtest::lines_of(r.err).size() == 2);  // the problem and the summary line
+  // a value far from every choice gets no suggestion
+  auto far = wwtest::run_cli("check '" + kScene + "' --set catenary.kind=zzzzzzzzzz");
+  CHECK(far.err.find("did you mean") == std::string::npos);
+}
+
+TEST_CASE("new user: a fractional integer is refused with what it is") {
+  auto r = wwtest::run_cli("check '" + kScene + "' --set render.fps=12.5");
+  CHECK(r.code == 2);
+  CHECK(r.err.find("render.fps: 12.5 is not an integer") != std::string::npos);
+}
+
+TEST_CASE("new user: check -q prints nothing; check prints what applies to the scene's model") {
+  auto quiet = wwtest::run_cli("check -q '" + kScene + "'");
+  CHECK(quiet.code == 0);
+  CHECK(quiet.out.empty());
+  CHECK(quiet.err.empty());
+  // fe (Newmark): the paper's wave quantities under their heading, no central-difference limit
+  auto fe = wwtest::run_cli("check '" + kScene + "'");
+  CHECK(fe.out.find("the paper's wave quantities (eq. (8)-(12)") != std::string::npos);
+  CHECK(fe.out.find("central-difference") == std::string::npos);
+  // string_modal (central difference): its stability limit is shown
+  auto string = wwtest::run_cli("check '" + kScene + "' --set run.model=string_modal");
+  CHECK(string.out.find("central-difference stability limit") != std::string::npos);
+  // stiffness: no waves in the model, and it says so instead of printing them
+  auto stiff = wwtest::run_cli("check '" + kScene + "' --set run.model=stiffness");
+  CHECK(stiff.out.find("not modelled by stiffness") != std::string::npos);
+  CHECK(stiff.out.find("Doppler") == std::string::npos);
+}
+
+TEST_CASE("new user: an fe time step coarser than the converged one is warned about in check and simulate") {
+  auto shipped = wwtest::run_cli("check '" + kScene + "'");
+  CHECK(shipped.out.find("coarser than") == std::string::npos);
+  auto coarse = wwtest::run_cli("check '" + kScene + "' --set run.time_step_s=1e-3");
+  CHECK(coarse.code == 0);
+  CHECK(coarse.out.find("warning          run.time_step_s: 0.001 s is coarser than 0.0005 s") != std::string::npos);
+  const std::string dir = wwtest::temp_dir("coarse-fe");
+  auto sim =
+      wwtest::run_cli("simulate '" + kScene +
+                      "' --set run.time_step_s=1e-3 --set run.start_m=240 --set run.end_m=360 -o '" + dir + "/out'");
+  CHECK(sim.code == 0);
+  CHECK(sim.err.find("warning: run.time_step_s: 0.001 s is coarser than") != std::string::npos);
+}

@@ -46,6 +46,11 @@ struct FrameState {
 /// two recorded steps around t_k, the pantographs between the two samples around it.
 std::vector<FrameState> frame_states(const Model& model, const Recording& rec, double fps);
 
+/// The frame a video's poster shows: the first at which the leading pantograph reaches the middle
+/// of the evaluation window, so every view has it in sight (frame 0 has it at the line's start,
+/// outside the overview's window); the last frame when it never gets there.
+std::size_t poster_frame(const std::vector<FrameState>& frames, const SceneDesc& scene);
+
 /// The line at rest, as the frames draw it: stations, static heights, droppers, supports.
 struct LineGeometry {
   std::vector<double> x_m;                         ///< stations (Recording::field_x_m)
@@ -141,10 +146,17 @@ class FrameRenderer {
   std::unique_ptr<Impl> impl_;
 };
 
+/// How x264 spends its time: `Quality` (preset veryfast, the default rate factor 23) for videos
+/// made to be kept (render --format mp4); `Fast` (preset ultrafast, rate factor 28) for the
+/// report's preview, which encodes in about half the processor time at a similar size and
+/// quality on these flat-coloured frames (measured in docs/report.md, "Speed").
+enum class VideoEncoding { Quality, Fast };
+
 /// Pipe BGRA frames into ffmpeg (H.264 MP4). Throws RunError if ffmpeg is missing or fails.
 class VideoWriter {
  public:
-  VideoWriter(const std::string& path, int width_px, int height_px, double fps);
+  VideoWriter(const std::string& path, int width_px, int height_px, double fps,
+              VideoEncoding encoding = VideoEncoding::Quality);
   ~VideoWriter();
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;

@@ -1,6 +1,7 @@
 #pragma once
 // The HTML report of a configuration: one self-contained folder (index.html, its figures, the
 // data), reading only the Model, the Recording and the Metrics.
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -36,22 +37,45 @@ struct ComparedModel {
 
 /// The animation a report embeds, as written into its folder (file names relative to it).
 struct ReportAnimation {
-  std::string video;   ///< MP4, "" without ffmpeg
-  std::string gif;     ///< GIF fallback, "" without ffmpeg
-  std::string poster;  ///< the video's poster frame (PNG)
-  std::string note;    ///< what is missing and why, "" when complete
-  std::string remark;  ///< a plain remark (e.g. that the run lost no contact)
+  std::string video;    ///< MP4, "" without ffmpeg
+  std::string gif;      ///< GIF fallback, "" without ffmpeg
+  std::string poster;   ///< the video's poster frame (PNG)
+  std::string caption;  ///< what the video shows: view, size, frames, and how to get full size
+  std::string note;     ///< what is missing and why, "" when complete
+  std::string remark;   ///< a plain remark (e.g. that the run lost no contact)
   struct KeyFrame {
     std::string file, caption;
   };
   std::vector<KeyFrame> key_frames;  ///< max uplift, first contact loss, passing a support
 };
 
-/// The animation of a report, written into `dir`: every frame of the run at the scene's render
-/// settings (follow view) as an MP4 with a GIF fallback (when ffmpeg is there), a poster, and key
-/// frames at the largest contact-wire uplift, the first contact loss and a support passed in the
-/// evaluation window. The run must have kept frame_field_steps at the scene's fps.
-ReportAnimation write_report_animation(const std::string& dir, const Model& model, const Recording& rec);
+/// Progress of a report's phases: the phase ("figures", "frames", "encoding") and the share of it
+/// done (0..1).
+using ReportProgress = std::function<void(const std::string& phase, double fraction)>;
+
+/// The widest frame of the report's animation: the page shows it at most 1000 px wide, so wider
+/// frames cost drawing and encoding time (in proportion to their pixels) that no reader sees;
+/// `wirewave render` draws the scene's own size.
+inline constexpr int kReportVideoMaxWidthPx = 960;
+
+/// The report's frame size: the scene's render size, scaled down (aspect kept, even sizes) to at
+/// most kReportVideoMaxWidthPx wide.
+std::array<int, 2> report_video_size(const SceneDesc& scene);
+
+/// What the report's animation is made with.
+struct ReportAnimationOptions {
+  /// Also a GIF (report --gif) for players without H.264: it costs about as long as the video's
+  /// encoding and more bytes than the video, and every current browser plays the MP4.
+  bool gif = false;
+  ReportProgress progress;  ///< "frames" and "encoding"
+};
+
+/// The animation of a report, written into `dir`: every frame of the run at the scene's fps
+/// (follow view, report_video_size) as an MP4 (when ffmpeg is there; a GIF too when asked), a
+/// poster, and key frames at the largest contact-wire uplift, the first contact loss and a support
+/// passed in the evaluation window. The run must have kept frame_field_steps at the scene's fps.
+ReportAnimation write_report_animation(const std::string& dir, const Model& model, const Recording& rec,
+                                       const ReportAnimationOptions& options = {});
 
 /// Makes the animation inside the report's (temporary) folder.
 using AnimationMaker = std::function<ReportAnimation(const std::string& dir)>;
@@ -62,6 +86,6 @@ using AnimationMaker = std::function<ReportAnimation(const std::string& dir)>;
 /// input files and folders, which the report folder may not contain (output_folder.h).
 ReportTiming write_report(const std::string& dir, const Model& model, const Recording& rec, const Evaluation& eval,
                           const std::vector<ComparedModel>& compared = {}, const AnimationMaker& animation = {},
-                          const std::vector<std::string>& inputs = {});
+                          const std::vector<std::string>& inputs = {}, const ReportProgress& progress = {});
 
 }  // namespace wirewave

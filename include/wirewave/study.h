@@ -67,8 +67,10 @@ bool is_study_file(const std::string& path);
 /// A study of one scene: no parameters yet (add them with add_vary).
 Study study_of_scene(const std::string& scene_path, const std::vector<std::string>& sets);
 
-/// Add a parameter from `KEY=START:STOP:COUNT` (COUNT evenly spaced values) or `KEY=[v1, v2]`
-/// (throws SceneError located at "--vary"; a COUNT above `max_cases` is refused).
+/// Add a parameter from `KEY=START:STOP:COUNT` (COUNT evenly spaced values), `KEY=START:STOP:+STEP`
+/// (START to STOP in steps of STEP, STOP - START a whole number of them) or `KEY=[v1, v2]` (throws
+/// SceneError located at "--vary"; more values than `max_cases` are refused). A study file's
+/// `range = "..."` takes the same two range forms.
 void add_vary(Study& study, const std::string& arg, std::int64_t max_cases = kDefaultMaxCases);
 
 /// The number of cases of a study, counted with overflow checks (grid: the product of the value

@@ -1,4 +1,5 @@
-// wirewave plot SCENE -o DIR: run the scene and write its standard figures as PNG and SVG.
+// wirewave plot [SCENE] -o DIR [--from SIMDIR]: run the scene (or read a simulate folder) and
+// write its standard figures as PNG and SVG.
 #include <cstdio>
 #include <memory>
 
@@ -12,13 +13,16 @@ namespace wirewave::cli {
 
 namespace {
 struct PlotArgs : SceneArgs {
-  std::string out_dir;
+  std::string out_dir, from_dir;
 };
 
 int plot(const PlotArgs& args) {
-  const std::vector<std::string> inputs = {scene_path_of(args)};
+  // the scene: the one given, with --from alone the folder's own, else the bundled default
+  const SceneArgs scene_args = with_folder_scene(args, args.from_dir);
+  const std::vector<std::string> inputs = {scene_path_of(scene_args), args.from_dir};
   check_output_dir(args.out_dir, inputs);  // refused before the run, not after it
-  const CompletedRun run = run_scene(args, "simulate");
+  const CompletedRun run =
+      args.from_dir.empty() ? run_scene(scene_args, "simulate") : reuse_run(scene_args, args.from_dir);
   const auto figures = standard_figures(run.model, run.rec, run.eval);
   write_dir_atomically(
       args.out_dir,
@@ -37,10 +41,13 @@ int plot(const PlotArgs& args) {
 void register_plot(CLI::App& app, std::function<int()>& run) {
   auto args = std::make_shared<PlotArgs>();
   auto* sub = app.add_subcommand("plot", "run a scene and write its figures (PNG and SVG)");
-  add_scene_args(sub, *args);
+  add_scene_args(sub, *args, false);
   sub->add_option("-o,--output", args->out_dir,
                   "output folder: new, empty or an earlier wirewave output (replaced as a whole when it succeeds)")
       ->required();
+  sub->add_option("--from", args->from_dir,
+                  "plot this `simulate` output folder instead of running: without SCENE, the folder's own scene "
+                  "(run.toml); with SCENE, it must come from that scene and the same --set values");
   sub->callback([&run, args] { run = [args] { return guarded([&] { return plot(*args); }); }; });
 }
 

@@ -103,7 +103,10 @@ void check_budget(const RenderArgs& a, const SceneDesc& scene, const Model& mode
   throw scene_error(loc, "render", msg);
 }
 
-int render(const RenderArgs& a) {
+int render(const RenderArgs& given) {
+  // the scene: the one given, with --from alone the folder's own, else the bundled default
+  RenderArgs a = given;
+  if (a.scene.empty() && !a.from_dir.empty()) a.folder_scene = a.from_dir;
   const std::vector<std::string> inputs = {scene_path_of(a), a.from_dir};
   check_output_dir(a.out_dir, inputs);  // refused before the run, not after it
   const SceneDesc scene = load_with_options(a);
@@ -138,6 +141,7 @@ int render(const RenderArgs& a) {
         model, [&](double f) { bar(f); }, frame_field_steps(model, fps));
   }
   const auto frames = frame_states(model, rec, fps);
+  const std::size_t poster = poster_frame(frames, scene);
   const LineGeometry line = line_geometry(model, rec.field_x_m);
 
   // draw every frame, write PNGs or feed the video
@@ -154,7 +158,7 @@ int render(const RenderArgs& a) {
           const auto& px = renderer.render(build_draw_list(line, frames[k], o));
           if (video) {
             video->add(px);
-            if (k == 0) write_png(dir + "/poster.png", px.data(), o.width_px, o.height_px, o.width_px * 4);
+            if (k == poster) write_png(dir + "/poster.png", px.data(), o.width_px, o.height_px, o.width_px * 4);
           } else {
             char name[32];
             std::snprintf(name, sizeof name, "/frame_%05zu.png", k);
@@ -185,7 +189,7 @@ int render(const RenderArgs& a) {
 void register_render(CLI::App& app, std::function<int()>& run) {
   auto args = std::make_shared<RenderArgs>();
   auto* sub = app.add_subcommand("render", "draw the run's frames off-screen (OSMesa): PNG frames, MP4 or GIF");
-  add_scene_args(sub, *args);
+  add_scene_args(sub, *args, false);
   sub->add_option("-o,--output", args->out_dir, "output folder")->required();
   sub->add_option("--view", args->view, "follow (default), overview or perspective");
   args->fps_opt = sub->add_option("--fps", args->fps, "frames per second, an integer (sets render.fps, 1 to 240)");
@@ -193,7 +197,8 @@ void register_render(CLI::App& app, std::function<int()>& run) {
   args->height_opt = sub->add_option("--height", args->height, "frame height in pixels (sets render.height_px, even)");
   sub->add_option("--format", args->format, "png (numbered frames, default), mp4 (H.264 via ffmpeg) or gif (preview)");
   sub->add_option("--from", args->from_dir,
-                  "draw a `simulate --frames` folder of the same scene instead of running it again");
+                  "draw a `simulate --frames` folder instead of running: without SCENE, the folder's own scene "
+                  "(run.toml); with SCENE, it must come from that scene");
   sub->callback([&run, args] { run = [args] { return guarded([&] { return render(*args); }); }; });
 }
 

@@ -19,13 +19,13 @@ namespace {
 struct ReportArgs : SceneArgs {
   bool fail_on_verdict = false;
   std::string out_dir, from_dir;
-  bool compare_models = false, no_animation = false;
+  bool compare_models = false, no_animation = false, gif = false;
 };
 
 // the scene with every model: the report's own run where the model is the scene's, a fresh
 // run with run.model replaced otherwise; a model that refuses the scene or fails is recorded.
 // Each keeps its traces only (the figures overlay them), not the wire snapshots.
-std::vector<ComparedModel> compare_models(const ReportArgs& args, const CompletedRun& own) {
+std::vector<ComparedModel> compare_models(const SceneArgs& args, const CompletedRun& own) {
   std::vector<ComparedModel> out;
   for (const char* model : {"stiffness", "string_modal", "fe"}) {
     ComparedModel c;
@@ -54,11 +54,17 @@ std::vector<ComparedModel> compare_models(const ReportArgs& args, const Complete
 }
 
 int report(const ReportArgs& args) {
-  // the folder (default reports/<scene file name>), refused before the run, not after it
-  const std::string scene_file = scene_path_of(args);
+  // the folder (default reports/<scene file name>, or reports/<folder name> for --from alone),
+  // refused before the run, not after it
+  // the scene: the one given, with --from alone the folder's own (its run.toml holds every --set
+  // it was made with), else the bundled default
+  const SceneArgs scene_args = with_folder_scene(args, args.from_dir);
+  const std::string scene_file = scene_path_of(scene_args);
   std::string dir = args.out_dir;
   if (dir.empty()) {
-    const std::string stem = fs::path(scene_file).stem().string();
+    const bool own_scene = args.scene.empty() && !args.from_dir.empty();
+    const std::string stem = own_scene ? fs::path(args.from_dir).lexically_normal().filename().string()
+                                       : fs::path(scene_file).stem().string();
     if (stem.empty() || stem == "." || stem == "..")
       throw scene_error({scene_file, 0, 0}, "--output",
                         "the scene file name gives no report folder name (give the folder with -o)");
@@ -66,14 +72,33 @@ int report(const ReportArgs& args) {
   }
   const std::vector<std::string> inputs = {scene_file, args.from_dir};
   check_output_dir(dir, inputs);
-  const CompletedRun run =
-      args.from_dir.empty() ? run_scene(args, "simulate", !args.no_animation) : reuse_run(args, args.from_dir);
-  // from a simulate folder, the animation needs its frames (simulate --frames)
-  const bool animate = !args.no_animation && has_frame_fields(run.model, run.rec, run.scene.render.fps);
-  const auto compared = args.compare_models ? compare_models(args, run) : std::vector<ComparedModel>{};
+  // one progress bar over every phase: simulation, figures, frames, encoding
+  Progress bar(args.quiet, "report");
+  const CompletedRun run = args.from_dir.empty() ? run_scene(scene_args, "simulation", !args.no_animation, &bar)
+                                                 : reuse_run(scene_args, args.from_dir);
+  const auto compared = args.compare_models ? compare_models(scene_args, run) : std::vector<ComparedModel>{};
+  // the animation; from a simulate folder without frames (no simulate --frames), the report
+  // says that it was left out and how to get it
   AnimationMaker animation;
-  if (animate) animation = [&](const std::string& d) { return write_report_animation(d, run.model, run.rec); };
-  const ReportTiming t = write_report(dir, run.model, run.rec, run.eval, compared, animation, inputs);
+  const ReportProgress progress = [&](const std::string& phase, double f) {
+    bar.phase(phase);
+    bar(f);
+  };
+  if (!args.no_animation && has_frame_fields(run.model, run.rec, run.scene.render.fps)) {
+    animation = [&](const std::string& d) {
+      return write_report_animation(d, run.model, run.rec, {args.gif, progress});
+    };
+  } else if (!args.no_animation) {
+    animation = [&](const std::string&) {
+      ReportAnimation a;
+      a.note = "The animation was left out: " + args.from_dir +
+               " keeps no wire field at the report's frame times. Make the folder with `wirewave simulate SCENE "
+               "--frames -o " +
+               args.from_dir + "` (or run `wirewave report` without --from) to have it.";
+      return a;
+    };
+  }
+  const ReportTiming t = write_report(dir, run.model, run.rec, run.eval, compared, animation, inputs, progress);
   if (!args.quiet)
     std::printf("wrote %s/index.html (simulation %.2f s%s, figures %.2f s, animation %.2f s, writing %.2f s)\n",
                 dir.c_str(), run.rec.wall_time_s, args.from_dir.empty() ? "" : ", reused", t.plots_s, t.animation_s,
@@ -89,11 +114,14 @@ void register_report(CLI::App& app, std::function<int()>& run) {
   add_scene_args(sub, *args, false);
   sub->add_option("-o,--output", args->out_dir, "report folder (default reports/<scene file name>)");
   sub->add_option("--from", args->from_dir,
-                  "reuse this `simulate` output folder instead of running (it must come from the same scene and "
-                  "--set values)");
+                  "reuse this `simulate` output folder instead of running: without SCENE, the folder's own scene "
+                  "(run.toml); with SCENE, it must come from that scene and the same --set values");
   sub->add_flag("--no-animation", args->no_animation,
                 "leave out the animation (video, GIF, key frames); with --from it needs a folder from simulate "
                 "--frames");
+  sub->add_flag("--gif", args->gif,
+                "also make a GIF of the animation, for players without H.264 video (costs about as long as the "
+                "video's encoding)");
   sub->add_flag("--compare-models", args->compare_models,
                 "also run the scene with every model (stiffness, string_modal, fe) and compare them side by side");
   add_fail_on_verdict(sub, args->fail_on_verdict);

@@ -158,6 +158,14 @@ int sweep(const SweepArgs& a) {
                                  .c_str()
                            : "",
                 jobs, jobs == 1 ? "" : "s");
+  // the values each parameter takes, before anything runs (a range is easily misread)
+  if (!a.quiet)
+    for (const auto& p : st.parameters) {
+      std::string values;
+      for (const auto& v : p.values) values += (values.empty() ? "" : ", ") + v;
+      std::printf("  %s: %s (%zu value%s)\n", p.key.c_str(), values.c_str(), p.values.size(),
+                  p.values.size() == 1 ? "" : "s");
+    }
   std::fflush(stdout);
   // --check: the study and every case are valid; say what would run, run nothing
   if (a.check) {
@@ -250,7 +258,9 @@ void register_sweep(CLI::App& app, std::function<int()>& run) {
   auto args = std::make_shared<SweepArgs>();
   auto* sub = app.add_subcommand("sweep", "run a parameter study (a study file, or a scene with --vary) in parallel");
   sub->add_option("study", args->input, "study file (TOML with scene and [[vary]]) or a scene file")->required();
-  sub->add_option("--vary", args->vary, "KEY=START:STOP:COUNT or KEY=[v1, v2, ...]: one more varied scene key");
+  sub->add_option("--vary", args->vary,
+                  "KEY=START:STOP:COUNT (COUNT values), KEY=START:STOP:+STEP (in steps of STEP) or KEY=[v1, v2, ...]: "
+                  "one more varied scene key; the values are printed before the cases run");
   sub->add_option("--set", args->sets, "KEY=VALUE override of the base scene (TOML value)");
   sub->add_flag("--one-at-a-time", args->one_at_a_time, "vary one parameter at a time around the base (default: grid)");
   sub->add_option("-o,--output", args->out_dir,

@@ -74,21 +74,36 @@ void tell_before_run(const SceneArgs& args, const Model& m) {
                  cost_text(c.cpu_s, false).c_str(), m.steps(), c.unknowns);
 }
 
-std::string scene_path_of(const SceneArgs& args) { return args.scene.empty() ? default_scene_path() : args.scene; }
+std::string scene_path_of(const SceneArgs& args) {
+  if (!args.folder_scene.empty()) return args.folder_scene + "/run.toml";
+  return args.scene.empty() ? default_scene_path() : args.scene;
+}
+
+SceneArgs with_folder_scene(const SceneArgs& args, const std::string& from_dir) {
+  SceneArgs s = args;
+  if (s.scene.empty() && !from_dir.empty()) s.folder_scene = from_dir;
+  return s;
+}
 
 SceneDesc load(const SceneArgs& args) {
   std::vector<Override> overrides;
   for (const auto& s : args.sets) overrides.push_back(parse_override(s));
+  if (!args.folder_scene.empty())
+    return load_scene_text(folder_scene_text(args.folder_scene), scene_path_of(args), overrides);
   return load_scene(scene_path_of(args), overrides);
 }
 
-CompletedRun run_scene(const SceneArgs& args, const std::string& label, bool frames) {
+CompletedRun run_scene(const SceneArgs& args, const std::string& label, bool frames, Progress* shared_bar) {
   SceneDesc scene = load(args);
   Model model = build_model(scene, budget_of(args));
   CompletedRun r{std::move(scene), std::move(model), {}, {}};
   tell_before_run(args, r.model);
   const std::vector<long> steps = kept_field_steps(r.model, frames);
-  {
+  if (shared_bar) {
+    shared_bar->phase(label);
+    r.rec = simulate(
+        r.model, [&](double f) { (*shared_bar)(f); }, steps);
+  } else {
     Progress bar(args.quiet, label);  // ends its line before anything else is printed
     r.rec = simulate(
         r.model, [&](double f) { bar(f); }, steps);
@@ -128,7 +143,16 @@ int guarded(const std::function<int()>& body) {
 }
 
 Progress::Progress(bool quiet, std::string label)
-    : enabled_(!quiet && ::isatty(STDERR_FILENO)), label_(std::move(label)), start_(std::chrono::steady_clock::now()) {}
+    : enabled_(!quiet && ::isatty(STDERR_FILENO)),
+      label_(std::move(label)),
+      start_(std::chrono::steady_clock::now()),
+      phase_start_(start_) {}
+
+void Progress::phase(const std::string& name) {
+  if (name == phase_) return;
+  phase_ = name;
+  phase_start_ = std::chrono::steady_clock::now();
+}
 
 Progress::~Progress() {
   if (shown_) std::fputs("\n", stderr);
@@ -136,12 +160,15 @@ Progress::~Progress() {
 
 void Progress::operator()(double f, const std::string& detail) {
   if (!enabled_) return;
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  if (elapsed < 1.0) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (std::chrono::duration<double>(now - start_).count() < 1.0) return;
   shown_ = true;
+  const double in_phase = std::chrono::duration<double>(now - phase_start_).count();
   const int width = 30, filled = static_cast<int>(f * width);
-  const double left = f > 0 ? elapsed * (1 - f) / f : 0;
-  std::fprintf(stderr, "\r%s [%s%s] %3.0f%% %s %.0f s left ", label_.c_str(),
+  const double left = f > 0 ? in_phase * (1 - f) / f : 0;
+  const std::string label = phase_.empty() ? label_ : label_ + ": " + phase_;
+  // padded, so a shorter phase name overwrites a longer one's text
+  std::fprintf(stderr, "\r%-22s [%s%s] %3.0f%% %s %.0f s left   ", label.c_str(),
                std::string(static_cast<std::size_t>(filled), '#').c_str(),
                std::string(static_cast<std::size_t>(width - filled), '.').c_str(), 100 * f, detail.c_str(), left);
   std::fflush(stderr);

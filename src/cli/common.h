@@ -19,7 +19,13 @@ struct SceneArgs {
   std::vector<std::string> sets;
   bool quiet = false;
   bool no_budget = false;  ///< --no-budget: run whatever the estimated cost (wirewave/run_cost.h)
+  /// A simulate folder whose own scene (rebuilt from its run.toml) is the scene, when no SCENE is
+  /// given with --from; "" otherwise.
+  std::string folder_scene;
 };
+
+/// `args` with the scene of a `--from DIR` folder when no SCENE is given (report, plot, render).
+SceneArgs with_folder_scene(const SceneArgs& args, const std::string& from_dir);
 
 /// The run budget the command line asks for (the defaults, or lifted by --no-budget).
 RunBudget budget_of(const SceneArgs& args);
@@ -30,7 +36,8 @@ void tell_before_run(const SceneArgs& args, const Model& model);
 /// Add SCENE (positional; optional when `default_scene` is not empty), --set and --quiet.
 void add_scene_args(CLI::App* app, SceneArgs& args, bool scene_required = true);
 
-/// The scene file a command reads (the bundled default when none is given).
+/// The scene file a command reads (the folder's run.toml for a folder scene, the bundled default
+/// when none is given).
 std::string scene_path_of(const SceneArgs& args);
 
 /// Load the scene with its overrides (throws SceneError).
@@ -47,9 +54,11 @@ struct CompletedRun {
 /// Load, build and simulate a scene with a progress bar labelled `label` (ended before return),
 /// keeping the wire field at the report's instants, and around every frame at the scene's fps
 /// when `frames` is set.
-CompletedRun run_scene(const SceneArgs& args, const std::string& label, bool frames = false);
+CompletedRun run_scene(const SceneArgs& args, const std::string& label, bool frames = false,
+                       class Progress* shared_bar = nullptr);
 
 /// The same from a simulate folder made from this scene (throws SceneError if it does not match).
+/// (With `shared_bar`, run_scene shows its progress on that bar, as the phase `label`.)
 CompletedRun reuse_run(const SceneArgs& args, const std::string& dir);
 
 /// The exit code of --fail-on-verdict when a check of the criteria set fails (0, 1, 2 keep theirs).
@@ -71,19 +80,23 @@ std::string default_scene_path();
 /// The folder of the bundled scenes (next to the executable, in the build tree or an install).
 std::string scenes_dir();
 
-/// A progress bar on stderr, shown only on a terminal and only once a run has taken > 1 s.
+/// A progress bar on stderr, shown only on a terminal and only once a run has taken > 1 s. A
+/// command of several phases (report: simulation, figures, frames, encoding) shows them on one
+/// bar, each with its own share done and time left.
 class Progress {
  public:
   Progress(bool quiet, std::string label);
   ~Progress();
   /// Report the share done (0..1), with an optional detail such as "12/40 cases".
   void operator()(double fraction, const std::string& detail = "");
+  /// Start a phase: the bar shows "LABEL: PHASE" and counts the phase's share from here.
+  void phase(const std::string& name);
 
  private:
   bool enabled_;
   bool shown_ = false;
-  std::string label_;
-  std::chrono::steady_clock::time_point start_;
+  std::string label_, phase_;
+  std::chrono::steady_clock::time_point start_, phase_start_;
 };
 
 }  // namespace wirewave::cli

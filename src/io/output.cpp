@@ -240,6 +240,9 @@ std::string run_toml(const Model& m, const Recording& rec) {
     << "\nwall_time_s = " << num(rec.wall_time_s) << "\nmin_dropper_force_N = " << num(rec.min_dropper_force_N)
     << "\n\n# every resolved scene value\n[scene]\n";
   for (const auto& [key, value] : m.scene().value_text) o << json_string(key) << " = " << json_string(value) << "\n";
+  // (report --from rebuilds the scene from the values and these, so its report names the sources)
+  o << "\n# the provenance of the scene's values, as the scene gave it\n[provenance]\n";
+  for (const auto& [key, text] : m.scene().provenance) o << json_string(key) << " = " << json_string(text) << "\n";
   return o.str();
 }
 

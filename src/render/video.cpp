@@ -89,21 +89,38 @@ void require_ffmpeg(const std::string& what) {
         "ffmpeg is not installed (apt-get install ffmpeg), and " + what + " needs it (--format png does not)");
 }
 
-VideoWriter::VideoWriter(const std::string& path, int w, int h, double fps) : path_(path) {
+VideoWriter::VideoWriter(const std::string& path, int w, int h, double fps, VideoEncoding encoding) : path_(path) {
   require_ffmpeg("the video " + path);
   if (w % 2 || h % 2)
     throw RunError("H.264 needs an even width and height (got " + std::to_string(w) + " x " + std::to_string(h) + ")");
   std::signal(SIGPIPE, SIG_IGN);  // a dying ffmpeg must give an error, not kill us
+  const bool fast = encoding == VideoEncoding::Fast;
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) throw RunError("cannot start ffmpeg (no pipe)");
   try {
-    pid_ = spawn_ffmpeg({"-y",      "-loglevel", "error",
-                         "-f",      "rawvideo",  "-pix_fmt",
-                         "bgra",    "-s",        std::to_string(w) + "x" + std::to_string(h),
-                         "-r",      fmt(fps),    "-i",
-                         "-",       "-c:v",      "libx264",
-                         "-preset", "veryfast",  "-pix_fmt",
-                         "yuv420p", "-movflags", "+faststart",
+    pid_ = spawn_ffmpeg({"-y",
+                         "-loglevel",
+                         "error",
+                         "-f",
+                         "rawvideo",
+                         "-pix_fmt",
+                         "bgra",
+                         "-s",
+                         std::to_string(w) + "x" + std::to_string(h),
+                         "-r",
+                         fmt(fps),
+                         "-i",
+                         "-",
+                         "-c:v",
+                         "libx264",
+                         "-preset",
+                         fast ? "ultrafast" : "veryfast",
+                         "-crf",
+                         fast ? "28" : "23",
+                         "-pix_fmt",
+                         "yuv420p",
+                         "-movflags",
+                         "+faststart",
                          path},
                         fds[0], fds[1]);
   } catch (...) {

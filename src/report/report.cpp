@@ -80,11 +80,19 @@ namespace {
 std::string animation_html(const ReportAnimation& a) {
   std::ostringstream o;
   o << "<section id=\"animation\"><h2>The run, animated</h2>\n";
-  if (!a.video.empty())
+  if (!a.video.empty()) {
+    // where H.264 does not play: the GIF when there is one, else the poster and a link
+    const std::string fallback = a.gif.empty()
+                                     ? "<img src=\"" + a.poster +
+                                           "\" alt=\"the run's poster frame (this browser does not play MP4)\" " +
+                                           "style=\"width:100%\">"
+                                     : "<img src=\"" + a.gif + "\" alt=\"animation of the run\" style=\"width:100%\">";
     o << "<video controls loop muted playsinline preload=\"metadata\" poster=\"" << a.poster
-      << "\" style=\"width:100%\"><source src=\"" << a.video << "\" type=\"video/mp4\"><img src=\"" << a.gif
-      << "\" alt=\"animation of the run\" style=\"width:100%\"></video>\n<p>Also as <a href=\"" << a.gif
-      << "\">a GIF preview</a>.</p>\n";
+      << "\" style=\"width:100%\"><source src=\"" << a.video << "\" type=\"video/mp4\">" << fallback << "</video>\n<p>"
+      << html_escape(a.caption);
+    if (!a.gif.empty()) o << " Also as <a href=\"" << a.gif << "\">a GIF preview</a>.";
+    o << "</p>\n";
+  }
   if (!a.note.empty()) o << "<p class=\"bad\">" << html_escape(a.note) << "</p>\n";
   if (!a.remark.empty()) o << "<p>" << html_escape(a.remark) << "</p>\n";
   o << "<div class=\"strip\">";
@@ -98,10 +106,11 @@ std::string animation_html(const ReportAnimation& a) {
 
 ReportTiming write_report(const std::string& dir, const Model& m, const Recording& rec, const Evaluation& eval,
                           const std::vector<ComparedModel>& compared, const AnimationMaker& animation,
-                          const std::vector<std::string>& inputs) {
+                          const std::vector<std::string>& inputs, const ReportProgress& progress) {
   ReportTiming timing;
   const Metrics& mt = eval.metrics;
   const auto t0 = std::chrono::steady_clock::now();
+  if (progress) progress("figures", 0.0);
   const auto figures = standard_figures(m, rec, eval);
   std::vector<LabelledForces> runs;
   for (const auto& c : compared)
@@ -318,10 +327,12 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
     << "</td></tr></table></section>\n</body></html>\n";
   // every figure drawn in memory, so the plots' time is apart from the writing
   std::vector<std::pair<std::string, std::string>> files;  // name, bytes
+  const double figure_count = static_cast<double>(figures.size() + comparison.size());
   for (const auto* group : {&figures, &comparison})
     for (const auto& f : *group) {
       files.emplace_back(f.name + ".png", figure_png(f.figure));
       files.emplace_back(f.name + ".svg", figure_svg(f.figure));
+      if (progress) progress("figures", 0.5 * static_cast<double>(files.size()) / figure_count);
     }
   const auto t1 = std::chrono::steady_clock::now();
 

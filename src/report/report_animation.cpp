@@ -1,5 +1,6 @@
-// The animation a configuration report embeds: the follow view of the whole run, as an MP4 (and
-// a GIF for players without video), with a poster and three key frames an engineer looks for.
+// The animation a configuration report embeds: the follow view of the whole run, as an MP4 (and,
+// when asked, a GIF for players without video), with a poster and three key frames an engineer
+// looks for.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,13 +12,25 @@
 
 namespace wirewave {
 
-ReportAnimation write_report_animation(const std::string& dir, const Model& m, const Recording& rec) {
+std::array<int, 2> report_video_size(const SceneDesc& scene) {
+  const int w = scene.render.width_px, h = scene.render.height_px;
+  const double scale = std::min(1.0, static_cast<double>(kReportVideoMaxWidthPx) / w);
+  const int sw = static_cast<int>(std::lround(w * scale)), sh = static_cast<int>(std::lround(h * scale));
+  return {std::max(2, sw - sw % 2), std::max(2, sh - sh % 2)};  // H.264 needs even sizes
+}
+
+ReportAnimation write_report_animation(const std::string& dir, const Model& m, const Recording& rec,
+                                       const ReportAnimationOptions& options) {
   const double fps = m.scene().render.fps;
   const auto frames = frame_states(m, rec, fps);
   const LineGeometry line = line_geometry(m, rec.field_x_m);
   RenderOptions o = render_options(m.scene(), View::Follow);
-  o.width_px -= o.width_px % 2;  // H.264 needs even sizes
-  o.height_px -= o.height_px % 2;
+  const auto size = report_video_size(m.scene());
+  o.width_px = size[0];
+  o.height_px = size[1];
+  auto progress = [&](const char* phase, double f) {
+    if (options.progress) options.progress(phase, f);
+  };
 
   // the key frames: largest uplift under the leading head, first contact loss, a support passed
   // inside the window
@@ -65,9 +78,17 @@ ReportAnimation write_report_animation(const std::string& dir, const Model& m, c
   FrameRenderer renderer(o.width_px, o.height_px);
   std::unique_ptr<VideoWriter> video;
   if (ffmpeg_available()) {
-    video = std::make_unique<VideoWriter>(dir + "/animation.mp4", o.width_px, o.height_px, fps);
+    video = std::make_unique<VideoWriter>(dir + "/animation.mp4", o.width_px, o.height_px, fps, VideoEncoding::Fast);
     a.video = "animation.mp4";
-    a.gif = "animation.gif";
+    if (options.gif) a.gif = "animation.gif";
+    char caption[400];
+    std::snprintf(caption, sizeof caption,
+                  "Follow view, %d x %d px at %.6g frames/s (frame k at t = k / %.6g s), uplift magnified x%g. "
+                  "wirewave render SCENE --format mp4 draws it at the scene's render size (%d x %d px) and with "
+                  "the other views.",
+                  o.width_px, o.height_px, fps, fps, o.vertical_exaggeration, m.scene().render.width_px,
+                  m.scene().render.height_px);
+    a.caption = caption;
   } else {
     a.note = "ffmpeg is not installed, so this report has no video (apt-get install ffmpeg); the key frames are below.";
   }
@@ -80,14 +101,20 @@ ReportAnimation write_report_animation(const std::string& dir, const Model& m, c
     for (std::size_t j = 0; j < keys.size(); ++j)
       if (keys[j].first == k && !keys[j].second.empty())
         write_png(dir + "/" + names[j], px.data(), o.width_px, o.height_px, o.width_px * 4);
+    progress("frames", static_cast<double>(k + 1) / static_cast<double>(frames.size()));
   }
   for (std::size_t j = 0; j < keys.size(); ++j)
     if (!keys[j].second.empty()) a.key_frames.push_back({names[j], keys[j].second});
   if (keys[1].second.empty()) a.remark = "No contact loss in the whole run, so no key frame of one.";
   a.poster = a.key_frames.front().file;
   if (video) {
+    progress("encoding", 0.0);
     video->close();
-    gif_from_video(dir + "/animation.mp4", dir + "/animation.gif", std::min(o.width_px, 480), std::min(fps, 10.0));
+    if (options.gif) {
+      progress("encoding", 0.5);
+      gif_from_video(dir + "/animation.mp4", dir + "/animation.gif", std::min(o.width_px, 480), std::min(fps, 10.0));
+    }
+    progress("encoding", 1.0);
   }
   return a;
 }

@@ -55,25 +55,55 @@ std::string toml_text(const toml::node& n) {
   return o.str();
 }
 
-// START:STOP:COUNT as COUNT evenly spaced values; whole numbers are written without a point,
-// so they suit integer keys too. COUNT is checked against the case limit before any value is made.
+// a number as a message shows it
+std::string number_text(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
+// START:STOP:COUNT as COUNT evenly spaced values, or START:STOP:+STEP as the values from START to
+// STOP in steps of STEP (STOP - START a whole number of steps, so nothing is cut off silently);
+// the two forms cannot be mistaken for each other, as a step needs its sign. Whole numbers are
+// written without a point, so they suit integer keys too. The count is checked against the case
+// limit before any value is made.
 std::vector<std::string> range_values(const std::string& spec, const SourceLoc& loc, const std::string& key,
                                       std::int64_t max_cases) {
-  // three fields: two finite numbers and a whole count
+  const std::string how =
+      " (write START:STOP:COUNT for COUNT values, e.g. 90:150:4 for 90, 110, 130, 150, or START:STOP:+STEP for a "
+      "step, e.g. 90:150:+20)";
+  // three fields: two finite numbers, and a whole count or a signed step
   const auto c1 = spec.find(':'), c2 = c1 == std::string::npos ? c1 : spec.find(':', c1 + 1);
   double a = 0, b = 0;
   std::int64_t n = 0;
-  const std::string count = c2 == std::string::npos ? "" : spec.substr(c2 + 1);
+  const std::string last = c2 == std::string::npos ? "" : spec.substr(c2 + 1);
   const bool fields = c2 != std::string::npos && parse_number(spec.substr(0, c1), &a) &&
                       parse_number(spec.substr(c1 + 1, c2 - c1 - 1), &b) && std::isfinite(a) && std::isfinite(b);
-  const bool huge = fields && !count.empty() && std::all_of(count.begin(), count.end(), ::isdigit) && count[0] != '0' &&
-                    !parse_whole_number(count, max_cases, &n);
-  if (huge)
-    fail(loc, key,
-         "COUNT " + count + " is more than the limit of " + std::to_string(max_cases) +
-             " cases (give fewer values, or raise the limit with --max-cases)");
-  if (!fields || !parse_whole_number(count, max_cases, &n) || n < 1 || (n == 1 && a != b))
-    fail(loc, key, "'" + spec + "' is not a range (write START:STOP:COUNT, e.g. 90:150:4, COUNT >= 2)");
+  if (fields && !last.empty() && last[0] == '+') {
+    // a step: its sign says it is one; the number of steps must be whole
+    double step = 0;
+    if (!parse_number(last.substr(1), &step) || !std::isfinite(step) || step <= 0)
+      fail(loc, key, "'" + spec + "': the step " + last + " is not a positive number" + how);
+    const double steps = std::abs(b - a) / step;
+    if (std::abs(steps - std::round(steps)) > 1e-9 * std::max(1.0, steps))
+      fail(loc, key,
+           "'" + spec + "': STOP - START = " + number_text(b - a) + " is not a whole number of steps of " +
+               number_text(step) + " (choose STOP or STEP so that it is, or give START:STOP:COUNT)");
+    if (std::round(steps) + 1 > static_cast<double>(max_cases))
+      fail(loc, key,
+           "'" + spec + "' gives " + number_text(std::round(steps) + 1) + " values, more than the limit of " +
+               std::to_string(max_cases) + " cases (a larger step, or raise the limit with --max-cases)");
+    n = static_cast<std::int64_t>(std::round(steps)) + 1;
+  } else {
+    const bool huge = fields && !last.empty() && std::all_of(last.begin(), last.end(), ::isdigit) && last[0] != '0' &&
+                      !parse_whole_number(last, max_cases, &n);
+    if (huge)
+      fail(loc, key,
+           "COUNT " + last + " is more than the limit of " + std::to_string(max_cases) +
+               " cases (give fewer values, or raise the limit with --max-cases)");
+    if (!fields || !parse_whole_number(last, max_cases, &n) || n < 1 || (n == 1 && a != b))
+      fail(loc, key, "'" + spec + "' is not a range" + how);
+  }
   // the values, each computed from its index (never accumulated)
   std::vector<std::string> out;
   for (std::int64_t i = 0; i < n; ++i) {
@@ -230,7 +260,9 @@ void add_vary(Study& st, const std::string& arg, std::int64_t max_cases) {
   const SourceLoc here{"--vary", 0, 0};
   const auto eq = arg.find('=');
   if (eq == std::string::npos || eq == 0)
-    fail(here, arg, "expected KEY=START:STOP:COUNT or KEY=[v1, v2, ...], e.g. run.speed_kmh=200:300:5");
+    fail(here, arg,
+         "expected KEY=START:STOP:COUNT, KEY=START:STOP:+STEP or KEY=[v1, v2, ...], e.g. run.speed_kmh=200:300:5 "
+         "(five values) or run.speed_kmh=200:300:+25 (the same five)");
   StudyParameter p;
   p.key = arg.substr(0, eq);
   p.loc = here;

@@ -396,7 +396,7 @@ TEST_CASE("cli: report --compare-models runs every model and records the one tha
   CHECK(fs::exists(dir + "/out/compare_p0_force.svg"));
 }
 
-TEST_CASE("cli: report embeds the animation: video with poster, GIF fallback, key frames", "[slow]") {
+TEST_CASE("cli: report embeds the animation: video with poster, poster fallback, key frames", "[slow]") {
   const std::string dir = wwtest::temp_dir("report_animation");
   auto r = run_cli("report '" + wwtest::scene_path("en50318_2002_250.toml") +
                    "' --set 'run.model=\"stiffness\"' --set render.width_px=320 --set render.height_px=180 "
@@ -414,8 +414,11 @@ TEST_CASE("cli: report embeds the animation: video with poster, GIF fallback, ke
   if (wirewave::ffmpeg_available()) {
     CHECK(html.find("<video controls loop muted playsinline preload=\"metadata\" poster=\"keyframe_max_uplift.png\"") !=
           std::string::npos);
-    CHECK(html.find("<source src=\"animation.mp4\" type=\"video/mp4\"><img src=\"animation.gif\"") !=
+    // no GIF unless asked for (report --gif): where H.264 does not play, the poster shows
+    CHECK(html.find("<source src=\"animation.mp4\" type=\"video/mp4\"><img src=\"keyframe_max_uplift.png\"") !=
           std::string::npos);
+    CHECK(!fs::exists(dir + "/out/animation.gif"));
+    CHECK(html.find("Follow view, 320 x 180 px at 10 frames/s") != std::string::npos);
   } else {
     CHECK(html.find("ffmpeg is not installed") != std::string::npos);
   }

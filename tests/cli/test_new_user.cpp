@@ -2,12 +2,15 @@
 // values, no follow-on errors, the indexed pantograph path, a quiet check, model-specific check
 // output, and the fe time-step warning. Each test fails without its fix.
 #include <catch2/catch.hpp>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "../helpers.h"
 
 namespace {
+
+namespace fs = std::filesystem;
 
 const std::string kScene = wwtest::scene_path("en50318_2002_250.toml");
 
@@ -110,4 +113,70 @@ TEST_CASE("new user: an fe time step coarser than the converged one is warned ab
                       "' --set run.time_step_s=1e-3 --set run.start_m=240 --set run.end_m=360 -o '" + dir + "/out'");
   CHECK(sim.code == 0);
   CHECK(sim.err.find("warning: run.time_step_s: 0.001 s is coarser than") != std::string::npos);
+}
+
+namespace {
+// a quick simulate folder of the shipped scene (stiffness, two spans), with or without frames
+std::string simulate_folder(const std::string& dir, const std::string& extra) {
+  const std::string out = dir + "/sim";
+  auto r = wwtest::run_cli("simulate '" + kScene +
+                           "' --set run.model=stiffness --set pantograph[0].static_force_N=110 -q -o '" + out + "' " +
+                           extra);
+  REQUIRE(r.code == 0);
+  return out;
+}
+}  // namespace
+
+TEST_CASE("new user: report --from DIR without a scene reports the folder's own scene") {
+  const std::string dir = wwtest::temp_dir("report-from-own");
+  const std::string sim = simulate_folder(dir, "");
+  auto r = wwtest::run_cli("report --from '" + sim + "' -q -o '" + dir + "/rep'");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const std::string html = wwtest::read_file(dir + "/rep/index.html");
+  // the folder's values (its --set included), not the bundled default's
+  CHECK(html.find("static_force_N</td><td>110.0") != std::string::npos);
+  // with the provenance the scene gave
+  CHECK(html.find("[P] EN 50318:2002") != std::string::npos);
+  // no frames kept: the report says the animation was left out and how to get it
+  CHECK(html.find("The animation was left out") != std::string::npos);
+  CHECK(html.find("simulate SCENE --frames") != std::string::npos);
+  CHECK(!fs::exists(dir + "/rep/animation.mp4"));
+  // the default folder is named after the simulate folder
+  auto d = wwtest::run_cli("report --from sim -q --no-animation", dir);
+  CHECK(d.code == 0);
+  CHECK(fs::exists(dir + "/reports/sim/index.html"));
+}
+
+TEST_CASE("new user: plot --from DIR draws a simulate folder without running it") {
+  const std::string dir = wwtest::temp_dir("plot-from");
+  const std::string sim = simulate_folder(dir, "");
+  auto r = wwtest::run_cli("plot --from '" + sim + "' -o '" + dir + "/fig'");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(fs::exists(dir + "/fig/p0_force.png"));
+  CHECK(fs::exists(dir + "/fig/p0_force.svg"));
+  // with a scene, the folder must come from it
+  auto other = wwtest::run_cli("plot '" + kScene + "' --from '" + sim + "' -o '" + dir + "/fig2'");
+  CHECK(other.code == 2);
+  CHECK(other.err.find("the folder was simulated with") != std::string::npos);
+  CHECK(!fs::exists(dir + "/fig2"));
+}
+
+TEST_CASE("new user: --vary takes START:STOP:COUNT or START:STOP:+STEP, and sweep prints the values first") {
+  const std::string dir = wwtest::temp_dir("vary-forms");
+  auto count = wwtest::run_cli("sweep '" + kScene + "' --vary run.speed_kmh=200:300:5 --check -o '" + dir + "/a'");
+  REQUIRE(count.code == 0);
+  CHECK(count.out.find("  run.speed_kmh: 200, 225, 250, 275, 300 (5 values)") != std::string::npos);
+  auto step = wwtest::run_cli("sweep '" + kScene + "' --vary run.speed_kmh=200:300:+25 --check -o '" + dir + "/b'");
+  REQUIRE(step.code == 0);
+  CHECK(step.out.find("  run.speed_kmh: 200, 225, 250, 275, 300 (5 values)") != std::string::npos);
+  // a step that does not divide the range is refused, not cut short
+  auto uneven = wwtest::run_cli("sweep '" + kScene + "' --vary run.speed_kmh=200:300:+30 --check -o '" + dir + "/c'");
+  CHECK(uneven.code == 2);
+  CHECK(uneven.err.find("is not a whole number of steps of 30") != std::string::npos);
+  auto negative = wwtest::run_cli("sweep '" + kScene + "' --vary run.speed_kmh=200:300:+-5 --check -o '" + dir + "/d'");
+  CHECK(negative.code == 2);
+  CHECK(negative.err.find("is not a positive number") != std::string::npos);
+  CHECK(!fs::exists(dir + "/a"));  // --check writes nothing
 }

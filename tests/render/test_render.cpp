@@ -101,6 +101,10 @@ TEST_CASE("render: frame times are k / fps exactly and the count follows from th
     moved = std::max(moved, std::abs(b->contact_m[j] - a->contact_m[j]));
   }
   CHECK(moved > 0);  // the two snapshots differ, so the blend is not trivially either
+  // the poster: the first frame with the head at the window's middle (300 m), k = ceil(300 m / v * fps)
+  const auto middle_k = static_cast<std::size_t>(std::ceil(300.0 / m.scene().run.speed_m_s() * 30.0 - 1e-9));
+  CHECK(poster_frame(frames, m.scene()) == middle_k);
+  CHECK(frames[middle_k - 1].pantographs[0].position_m < 300.0);
 }
 
 TEST_CASE("render: the draw list puts the head where the state projects it, and flags the slack dropper") {
@@ -223,7 +227,10 @@ TEST_CASE("render: MP4 through ffmpeg and a GIF preview") {
   const std::string mp4 = wwtest::read_file(dir + "/mp4/video.mp4");
   REQUIRE(mp4.size() > 1000);
   CHECK(mp4.compare(4, 4, "ftyp") == 0);
-  CHECK(fs::exists(dir + "/mp4/poster.png"));
+  // the poster is the frame with the head at the window's middle (300 m at 5 fps: k = 22), which
+  // the PNG frames of the same run hold byte for byte
+  REQUIRE(wwtest::run_cli("render " + scene + " -o '" + dir + "/png'").code == 0);
+  CHECK(wwtest::read_file(dir + "/mp4/poster.png") == wwtest::read_file(dir + "/png/frame_00022.png"));
   REQUIRE(wwtest::run_cli("render " + scene + " --format gif -o '" + dir + "/gif'").code == 0);
   CHECK(wwtest::read_file(dir + "/gif/preview.gif").compare(0, 6, "GIF89a") == 0);
   CHECK_FALSE(fs::exists(dir + "/gif/video.tmp.mp4"));

@@ -15,6 +15,7 @@ struct Series {
   Kind kind = Kind::Line;
   bool right_axis = false;  ///< drawn against the right y axis
   int color = -1;           ///< palette index; -1: the next one
+  bool light = false;       ///< drawn faint (a third of its colour on white), behind what follows
 };
 
 /// One axis: label with its unit, and a fixed range or autoscaling to the data.
@@ -42,6 +43,9 @@ struct SpanRow {
 /// is not empty, a range chart (one row per band, each on its own scale around its band).
 struct Figure {
   std::string title;
+  /// One line under the plot (and in the report's caption): what the figure leaves out and why,
+  /// or what its marks are; "" for none.
+  std::string caption;
   Axis x, y_left, y_right;
   std::vector<Series> series;
   std::vector<double> marks_x;           ///< dashed vertical lines at these x (e.g. the evaluation window)
@@ -57,7 +61,7 @@ struct Figure {
 /// "Nice" tick values (1, 2, 5 times a power of ten) covering [lo, hi] with about `target` ticks.
 struct Ticks {
   std::vector<double> values;
-  double lo = 0, hi = 1;  ///< the range widened to whole ticks
+  double lo = 0, hi = 1;  ///< the axis range: widened to whole ticks (x), the data with a margin (values)
   int decimals = 0;       ///< digits after the point that label them exactly
 };
 Ticks nice_ticks(double lo, double hi, int target = 6);

@@ -7,6 +7,10 @@
 
 namespace wirewave {
 
+/// The frequency at which the pantograph passes droppers, n v / L for n droppers per span of
+/// length L (their mean spacing along the line), in Hz; 0 for a line without droppers.
+double dropper_passing_hz(const SceneDesc& scene);
+
 /// The paper's figures (head displacement and contact force against position, per pantograph;
 /// the contact-wire uplift under the passing pantograph) and the engineering ones (raw and
 /// filtered force with the window marked, histogram with Fm and Fm +/- 3 sd of `metrics`,

@@ -90,6 +90,21 @@ void begin_figure(const Figure& f, cairo_t* cr, double font, double left, double
     text(cr, f.title, (left + right) / 2, font * 0.8, 0.5, 0.0);
     cairo_set_font_size(cr, font);
   }
+  // the caption: one smaller grey line at the bottom
+  if (!f.caption.empty()) {
+    cairo_set_font_size(cr, font * 0.8);
+    cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
+    text(cr, f.caption, 0.5 * font, f.height_px - 0.4 * font, 0.0, 1.0);
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    cairo_set_font_size(cr, font);
+  }
+}
+
+// a series' colour, faint (a third of it on white) when it is drawn light
+void set_series_rgb(cairo_t* cr, unsigned rgb, bool light) {
+  if (!light) return set_rgb(cr, rgb);
+  auto faint = [&](int shift) { return (2.0 * 255 + ((rgb >> shift) & 255)) / (3.0 * 255); };
+  cairo_set_source_rgb(cr, faint(16), faint(8), faint(0));
 }
 
 // a range chart: per row the label, the acceptance band as a green box with its bounds, the
@@ -146,7 +161,7 @@ void draw_tornado(const Figure& f, cairo_t* cr) {
   begin_figure(f, cr, font, 0, f.width_px);
   x_grid(
       cr, l.x, [&](double v) { return l.px(v); }, l.top, l.bottom, font);
-  text(cr, f.x.label, (l.left + l.right) / 2, f.height_px - 0.4 * font, 0.5, 1.0);
+  text(cr, f.x.label, (l.left + l.right) / 2, l.bottom + 3.2 * font, 0.5, 1.0);
   const double bar = std::min(0.6 * l.row_height, 2.2 * font);
   for (std::size_t r = 0; r < f.spans.size(); ++r) {
     const SpanRow& s = f.spans[r];
@@ -185,7 +200,7 @@ void draw(const Figure& f, cairo_t* cr) {
     for (double v : l.y_right.values)
       text(cr, tick_label(v, l.y_right.decimals), l.right + 0.4 * font, l.px_y(v, true), 0.0, 0.5);
   // axis labels
-  text(cr, f.x.label, (l.left + l.right) / 2, f.height_px - 0.4 * font, 0.5, 1.0);
+  text(cr, f.x.label, (l.left + l.right) / 2, l.bottom + 3.2 * font, 0.5, 1.0);
   text(cr, f.y_left.label, 0.6 * font, (l.top + l.bottom) / 2, 0.5, 0.0, -M_PI / 2);
   if (f.has_right_axis())
     text(cr, f.y_right.label, f.width_px - 0.6 * font, (l.top + l.bottom) / 2, 0.5, 0.0, M_PI / 2);
@@ -205,7 +220,7 @@ void draw(const Figure& f, cairo_t* cr) {
   for (const auto& s : f.series) {
     const unsigned c = palette[static_cast<std::size_t>(s.color >= 0 ? s.color : next++) % palette.size()];
     colors.push_back(c);
-    set_rgb(cr, c);
+    set_series_rgb(cr, c, s.light);
     if (s.kind == Series::Kind::Line) {
       cairo_set_line_width(cr, std::max(1.5, font / 8));
       cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
@@ -257,7 +272,7 @@ void draw(const Figure& f, cairo_t* cr) {
   }
   for (std::size_t i = 0; i < f.series.size(); ++i) {
     if (f.series[i].label.empty()) continue;
-    set_rgb(cr, colors[i]);
+    set_series_rgb(cr, colors[i], f.series[i].light);
     if (f.series[i].kind == Series::Kind::Markers) {  // a marker series shows its marker
       cairo_arc(cr, lx + 0.9 * font, y + 0.5 * font, font / 4, 0, 2 * M_PI);
       cairo_fill(cr);

@@ -43,6 +43,9 @@ Ticks nice_ticks(double lo, double hi, int target) {
 }
 
 namespace {
+// the share of a value axis's data range left free above and below the data
+constexpr double kValueMargin = 0.05;
+
 Ticks axis_ticks(const Figure& f, const Axis& a, bool is_x, bool right) {
   if (!a.autoscale) return nice_ticks(a.lo, a.hi);
   double lo = 1e300, hi = -1e300;
@@ -56,6 +59,7 @@ Ticks axis_ticks(const Figure& f, const Axis& a, bool is_x, bool right) {
   }
   if (lo > hi) lo = 0, hi = 1;
   // bars stand on zero; bar centres need half a bar of room at each end
+  bool bars = false;
   for (const auto& s : f.series)
     if (s.kind == Series::Kind::Bars && (is_x || s.right_axis == right)) {
       if (is_x && s.x.size() > 1) {
@@ -63,9 +67,25 @@ Ticks axis_ticks(const Figure& f, const Axis& a, bool is_x, bool right) {
         hi += 0.5 * (s.x[1] - s.x[0]);
       } else if (!is_x) {
         lo = std::min(lo, 0.0);
+        bars = true;
       }
     }
-  return nice_ticks(lo, hi);
+  if (is_x) return nice_ticks(lo, hi);
+  // a value axis: a margin of kValueMargin of the range at each end, so no curve touches the
+  // frame, and no further (ticks inside it, not the range widened to whole ticks); a quantity
+  // that is never negative (a share, a count, bars) gets no negative part
+  const double span = hi > lo ? hi - lo : (lo == 0 ? 1.0 : std::abs(lo) * 0.1);
+  const double pad = kValueMargin * span;
+  const double lo_p = (lo >= 0 && lo - pad < 0) || bars ? std::min(lo, std::max(0.0, lo - pad)) : lo - pad;
+  const double hi_p = hi + pad;
+  Ticks t = nice_ticks(lo_p, hi_p);
+  std::vector<double> inside;
+  for (double v : t.values)
+    if (v >= lo_p - 1e-9 * span && v <= hi_p + 1e-9 * span) inside.push_back(v);
+  t.values = inside;
+  t.lo = lo_p;
+  t.hi = hi_p;
+  return t;
 }
 }  // namespace
 
@@ -89,7 +109,7 @@ FrameLayout layout_figure(const Figure& f) {
   l.left = label_room(l.y_left);
   l.right = f.width_px - (f.has_right_axis() ? label_room(l.y_right) : 1.5 * font);
   l.top = (f.title.empty() ? 1.5 : 3.0) * font;
-  l.bottom = f.height_px - 3.6 * font;
+  l.bottom = f.height_px - (f.caption.empty() ? 3.6 : 4.9) * font;
   return l;
 }
 

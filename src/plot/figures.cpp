@@ -68,6 +68,11 @@ Figure mean_force_speed_figure(const CriteriaSet& set, const std::vector<SpeedPo
   return f;
 }
 
+double dropper_passing_hz(const SceneDesc& scene) {
+  const auto n = static_cast<double>(scene.catenary.droppers.positions_m.size());
+  return n * scene.run.speed_m_s() / scene.catenary.span_length_m;
+}
+
 std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec, const Evaluation& eval) {
   const std::vector<std::vector<double>>& filtered = eval.filtered;
   const Metrics& mt = eval.metrics;
@@ -85,6 +90,19 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec, 
         s.y.push_back(val[k]);
       }
   };
+  // what a cropped figure says it leaves out, and why (with the largest force it hides)
+  auto crop_caption = [&](const std::vector<double>& pos, const std::vector<double>& force_N) {
+    if (!crop) return std::string();
+    double hidden = 0;
+    for (std::size_t k = 0; k < pos.size() && k < force_N.size(); ++k)
+      if (!shown(pos[k])) hidden = std::max(hidden, force_N[k]);
+    char buf[300];
+    std::snprintf(buf, sizeof buf,
+                  "Not drawn: the end spans (0-%.0f m, %.0f-%.0f m), where the wires end on their anchors (raw "
+                  "contact force up to %.0f N there); series.csv has every sample.",
+                  L, line - L, line, hidden);
+    return std::string(buf);
+  };
   // displacements are drawn in mm in every figure
   auto in_mm = [](const std::vector<double>& m_values) {
     std::vector<double> mm(m_values.size());
@@ -101,14 +119,24 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec, 
       f.x.label = "pantograph position [m]";
       f.y_left.label = "head vertical displacement [mm]";
       f.y_right.label = "contact force [N]";
-      Series d, c;
+      // the low-passed force in front, the raw one faint behind it (alone it is a dense band)
+      Series d, c, fil;
       d.label = "head displacement";
+      d.color = 0;
       cropped(tr.position_m, in_mm(tr.head_displacement_m), d);
       c.label = "contact force (raw)";
+      c.color = 1;
+      c.light = true;
       cropped(tr.position_m, tr.contact_force_N, c);
       c.right_axis = true;
-      f.series = {d, c};
+      fil.label =
+          "contact force (low-passed " + std::to_string(static_cast<int>(m.scene().analysis.lowpass_hz)) + " Hz)";
+      fil.color = 1;
+      cropped(tr.position_m, filtered[i], fil);
+      fil.right_axis = true;
+      f.series = {c, d, fil};
       f.marks_x = {w0, w1};
+      f.caption = crop_caption(tr.position_m, tr.contact_force_N);
       out.push_back({"p" + std::to_string(i) + "_displacement_force", f, FigureGroup::Paper});
     }
     // the paper's Fig. 5-6: the contact wire's uplift under the passing pantograph
@@ -122,6 +150,7 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec, 
       cropped(tr.position_m, in_mm(tr.wire_uplift_m), u);
       f.series = {u};
       f.marks_x = {w0, w1};
+      f.caption = crop_caption(tr.position_m, tr.contact_force_N);
       out.push_back({"p" + std::to_string(i) + "_wire_uplift", f, FigureGroup::Paper});
     }
     // engineering: raw and 20 Hz-filtered force inside and around the window
@@ -133,12 +162,14 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec, 
       f.y_left.label = "contact force [N]";
       Series raw, fil;
       raw.label = "raw";
-      raw.color = 4;
+      raw.color = 1;
+      raw.light = true;
       fil.label = "low-passed " + std::to_string(static_cast<int>(m.scene().analysis.lowpass_hz)) + " Hz";
       fil.color = 1;
       cropped(tr.position_m, tr.contact_force_N, raw);
       cropped(tr.position_m, filtered[i], fil);
       f.series = {raw, fil};
+      f.caption = crop_caption(tr.position_m, tr.contact_force_N);
       // each contact loss in the window, a marker on the zero line where it starts
       const auto& losses = mt.pantographs[i].loss_events;
       if (!losses.empty()) {
@@ -244,13 +275,23 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec, 
         sp.y.push_back(amp[j]);
       }
       f.series = {sp};
+      // the passing frequencies: a span every L / v, and n droppers per span length, so a dropper
+      // every L / (n v) on average along the line (not the spacing inside the span, which leaves
+      // out the longer gap across the support)
       const double v = m.scene().run.speed_m_s();
+      const std::size_t n = m.scene().catenary.droppers.positions_m.size();
       f.marks_x = {v / L};
       f.mark_labels = {"span passing"};
-      const auto& p = m.scene().catenary.droppers.positions_m;
-      if (p.size() > 1) {
-        f.marks_x.push_back(v / ((p.back() - p.front()) / static_cast<double>(p.size() - 1)));
+      char caption[240];
+      std::snprintf(caption, sizeof caption, "Marked: span passing v / L = %.2f Hz", v / L);
+      f.caption = caption;
+      if (n > 1) {
+        f.marks_x.push_back(dropper_passing_hz(m.scene()));
         f.mark_labels.push_back("dropper passing");
+        std::snprintf(caption, sizeof caption,
+                      "; dropper passing n v / L = %zu x %.2f m/s / %.0f m = %.2f Hz (n droppers per span length L)", n,
+                      v, L, dropper_passing_hz(m.scene()));
+        f.caption += caption;
       }
       out.push_back({"p" + std::to_string(i) + "_force_spectrum", f});
     }

@@ -62,6 +62,7 @@ th{background:#f2f6fa}td.n{text-align:right;font-variant-numeric:tabular-nums}
 #verdict-table{width:100%;table-layout:fixed}#verdict-table td.n{white-space:nowrap}#verdict-table td{overflow-wrap:break-word}#verdict-table td.src{font-size:.8em;color:#555}
 figure{margin:1em 0}figure img{width:100%;border:1px solid #ddd}figcaption{font-size:.9em;color:#555}
 .mark{font-family:monospace;color:#555}td.u{white-space:nowrap}
+.wide{overflow-x:auto;max-width:100%}#cases-table td{overflow-wrap:anywhere}#cases-table td.bad{min-width:16em}
 .strip{display:flex;gap:.6em}.strip figure{flex:1;margin:.4em 0}
 @media print{video{display:none}h2{page-break-after:avoid}figure{page-break-inside:avoid}}
 )";
@@ -72,7 +73,8 @@ const char* report_css() { return kStyle; }
 
 std::string figure_html(const NamedFigure& f) {
   return "<figure><img src=\"" + f.name + ".png\" alt=\"" + html_escape(f.figure.title) + "\"><figcaption>" +
-         html_escape(f.figure.title) + " (<a href=\"" + f.name + ".svg\">SVG</a>)</figcaption></figure>\n";
+         html_escape(f.figure.title) + (f.figure.caption.empty() ? "" : ". " + html_escape(f.figure.caption)) +
+         " (<a href=\"" + f.name + ".svg\">SVG</a>)</figcaption></figure>\n";
 }
 
 namespace {

@@ -8,9 +8,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "../io/csv.h"
+#include "../scene/spec.h"
 #include "wirewave/figure.h"
 #include "wirewave/output.h"
 #include "wirewave/plots.h"
@@ -88,6 +90,24 @@ ParameterAxis axis_of(const StudyParameter& p) {
   return a;
 }
 
+// a scene key as an axis label: its name in words with its unit ("run.speed_kmh" -> "speed [km/h]
+// (run.speed_kmh)"), the key itself when the spec does not know it
+std::string key_label(const std::string& key) {
+  const spec::KeySpec* k = spec::find(spec::normalize(key));
+  if (!k || k->unit.empty()) return key;
+  std::string leaf = key.substr(key.rfind('.') + 1);
+  // the unit suffix of the name ("_kmh", "_N_m", "_kg_m", ...) is said by the unit instead
+  for (const char* suffix : {"_kg_m", "_N_m", "_Nm2", "_m_s", "_kmh", "_hz", "_Hz", "_kg", "_N", "_m", "_s"}) {
+    const std::string sfx(suffix);
+    if (leaf.size() > sfx.size() && leaf.compare(leaf.size() - sfx.size(), sfx.size(), sfx) == 0) {
+      leaf.resize(leaf.size() - sfx.size());
+      break;
+    }
+  }
+  std::replace(leaf.begin(), leaf.end(), '_', ' ');
+  return leaf + " [" + k->unit + "] (" + key + ")";
+}
+
 // the mean of a statistic over the rows at each value of the parameter (marginal means)
 std::map<std::string, double> marginal(const std::vector<const ResultRow*>& rows, int param_col, int stat_col) {
   std::map<std::string, std::pair<double, int>> acc;
@@ -154,6 +174,20 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
                         const std::vector<ResultRow>& rows) {
   const Columns col{header};
   std::vector<NamedFigure> sensitivity, against;
+  // the base scene: the pantographs' names and the criteria set (checked before the study ran;
+  // one that cannot be read now gives numbered pantographs and no verdict figure)
+  std::optional<SceneDesc> base;
+  try {
+    std::vector<Override> ov;
+    for (const auto& s : st.sets) ov.push_back(parse_override(s));
+    base = load_scene(st.scene_path, ov);
+  } catch (const std::exception&) {
+  }
+  auto who_of = [&](int i) {
+    return base && static_cast<std::size_t>(i) < base->pantographs.size()
+               ? base->pantographs[static_cast<std::size_t>(i)].name
+               : "pantograph " + std::to_string(i);
+  };
   const std::size_t np = st.parameters.size();
   int failed = 0;
   for (const auto& r : rows) failed += r.ok ? 0 : 1;
@@ -165,7 +199,7 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
                                      {"mean_force_N", "mean contact force Fm"}}) {
       const int sc = col.of(pre + stat);
       Figure f;
-      f.title = "Sensitivity of " + what + " of pantograph " + std::to_string(i) + " (range over each parameter)";
+      f.title = "Sensitivity of " + what + " of " + who_of(i) + " (range over each parameter)";
       f.x.label = what + " [N]";
       std::vector<std::pair<double, SpanRow>> bars;
       for (std::size_t p = 0; p < np; ++p) {
@@ -178,15 +212,15 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
       std::stable_sort(bars.begin(), bars.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
       for (const auto& b : bars) f.spans.push_back(b.second);
       // the base line: the base case (one at a time) or the mean of every case (grid)
-      double base = 0, n = 0;
+      double base_sum = 0, n = 0;
       for (const auto& r : rows) {
         double v = 0;
         if (!r.ok || !number(cell(r, sc), &v)) continue;
         if (st.design == StudyDesign::OneAtATime && r.index != 0) continue;
-        base += v;
+        base_sum += v;
         n += 1;
       }
-      if (n > 0) f.marks_x = {base / n};
+      if (n > 0) f.marks_x = {base_sum / n};
       f.height_px = 110 + 46 * static_cast<int>(f.spans.size());
       if (!f.spans.empty()) sensitivity.push_back({"sensitivity_p" + std::to_string(i) + "_" + stat, f});
     }
@@ -196,7 +230,7 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
     const auto line = rows_of(st, p, rows);
     const ParameterAxis ax = axis_of(st.parameters[p]);
     const std::string key = st.parameters[p].key;
-    const std::string xlabel = ax.numeric ? key : key + " (value number, see the case table)";
+    const std::string xlabel = ax.numeric ? key_label(key) : key + " (value number, see the case table)";
     auto series = [&](const std::string& name, const std::string& label, bool right, int color) {
       Series s;
       s.label = label;
@@ -213,7 +247,7 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
       return s;
     };
     for (int i = 0; i < st.pantographs; ++i) {
-      const std::string pre = "p" + std::to_string(i) + "_", who = "pantograph " + std::to_string(i);
+      const std::string pre = "p" + std::to_string(i) + "_", who = who_of(i);
       Figure a;
       a.title = "Fm and sd of " + who + " against " + key;
       a.x.label = xlabel;
@@ -237,16 +271,47 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
       b.series = {series(pre + "max_force_N", "max", false, 3), series(pre + "min_force_N", "min", false, 2),
                   series(pre + "contact_loss_percent", "contact loss", true, 5)};
       against.push_back({"p" + std::to_string(i) + "_extremes_vs_" + std::to_string(p), b});
+      // a grid of two parameters: sd against this one, one curve per value of the other (the
+      // marginal means above average the other away)
+      if (st.design == StudyDesign::Grid && np == 2) {
+        const std::size_t q = 1 - p;
+        const int sc = col.of(pre + "std_force_N");
+        Figure c;
+        c.title = "sd of " + who + " against " + key + ", one curve per " + st.parameters[q].key;
+        c.x.label = xlabel;
+        c.y_left.label = "standard deviation sd [N]";
+        int colour = 0;
+        for (const auto& other : st.parameters[q].values) {
+          Series curve;
+          curve.label = st.parameters[q].key + " = " + other;
+          curve.color = colour++;
+          std::vector<std::pair<double, double>> xy;
+          for (const auto* r : line) {
+            double y = 0;
+            if (cell(*r, static_cast<long>(3 + q)) == other && number(cell(*r, sc), &y))
+              xy.push_back({ax.x(cell(*r, static_cast<long>(3 + p))), y});
+          }
+          std::sort(xy.begin(), xy.end());
+          for (const auto& [x, y] : xy) {
+            curve.x.push_back(x);
+            curve.y.push_back(y);
+          }
+          if (curve.x.empty()) continue;
+          Series dots = curve;
+          dots.kind = Series::Kind::Markers;
+          dots.label = "";
+          c.series.push_back(std::move(curve));
+          c.series.push_back(std::move(dots));
+        }
+        if (!c.series.empty()) against.push_back({"p" + std::to_string(i) + "_sd_family_vs_" + std::to_string(p), c});
+      }
     }
   }
 
   // the verdict's Fm limits against speed with every case's point, from the base scene's criteria set
   std::vector<NamedFigure> verdict;
   std::string verdict_set;
-  try {
-    std::vector<Override> ov;
-    for (const auto& s : st.sets) ov.push_back(parse_override(s));
-    const SceneDesc base = load_scene(st.scene_path, ov);
+  if (base) {
     int speed_col = -1;
     for (std::size_t p = 0; p < np; ++p)
       if (st.parameters[p].key == "run.speed_kmh") speed_col = static_cast<int>(3 + p);
@@ -255,9 +320,9 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
       for (const char* word : {"pass", "fail", "not judged"}) {
         const std::string pre = "p" + std::to_string(i) + "_";
         SpeedPoints pts;
-        pts.label = pre.substr(0, pre.size() - 1) + ": " + word;
+        pts.label = who_of(i) + ": " + word;
         for (const auto& r : rows) {
-          double v = base.run.speed_kmh, fm = 0;
+          double v = base->run.speed_kmh, fm = 0;
           if (!r.ok || cell(r, col.of(pre + "quality")) != word || !number(cell(r, col.of(pre + "mean_force_N")), &fm))
             continue;
           if (speed_col >= 0 && !number(cell(r, speed_col), &v)) continue;
@@ -266,11 +331,9 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
         }
         if (!pts.speed_kmh.empty()) points.push_back(pts);
       }
-    verdict_set = base.criteria.name;
-    Figure f = mean_force_speed_figure(base.criteria, points);
+    verdict_set = base->criteria.name;
+    Figure f = mean_force_speed_figure(base->criteria, points);
     if (!f.series.empty()) verdict.push_back({"mean_force_speed", f});
-  } catch (const std::exception&) {
-    // the base scene was checked before the study ran; one that cannot be read now draws no figure
   }
 
   std::ostringstream o;
@@ -308,11 +371,13 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
   // the cases
   o << "<section id=\"cases\"><h2>Cases</h2><p>Verdict: every check of each case's criteria set (analysis.criteria; "
        "the checks, limits and sources are in each case's report); a failing case names the checks it fails.</p>"
-       "<table id=\"cases-table\"><tr><th>case</th>";
+       "<div class=\"wide\"><table id=\"cases-table\"><tr><th>case</th>";
   for (const auto& p : st.parameters) o << "<th class=\"mark\">" << html_escape(p.key) << "</th>";
-  for (int i = 0; i < st.pantographs; ++i)
-    o << "<th>p" << i << " Fm [N]</th><th>p" << i << " sd [N]</th><th>p" << i << " max [N]</th><th>p" << i
-      << " min [N]</th><th>p" << i << " loss [%]</th><th>p" << i << " verdict</th>";
+  for (int i = 0; i < st.pantographs; ++i) {
+    const std::string w = html_escape(who_of(i));
+    o << "<th>" << w << " Fm [N]</th><th>" << w << " sd [N]</th><th>" << w << " max [N]</th><th>" << w
+      << " min [N]</th><th>" << w << " loss [%]</th><th>" << w << " verdict</th>";
+  }
   o << "<th>report</th></tr>\n";
   for (const auto& r : rows) {
     o << "<tr><td class=\"n\">" << r.index << "</td>";
@@ -340,7 +405,7 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
     const std::string report = case_folder(r.index) + "/index.html";
     o << "<td>" << (fs::exists(dir + "/" + report) ? "<a href=\"" + report + "\">report</a>" : "") << "</td></tr>\n";
   }
-  o << "</table><p>Data: <a href=\"results.csv\">results.csv</a>, <a href=\"study.toml\">study.toml</a>.</p>"
+  o << "</table></div><p>Data: <a href=\"results.csv\">results.csv</a>, <a href=\"study.toml\">study.toml</a>.</p>"
        "</section>\n";
   const std::time_t now = std::time(nullptr);
   char date[64];

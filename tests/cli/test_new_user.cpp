@@ -7,6 +7,9 @@
 #include <string>
 
 #include "../helpers.h"
+#include "wirewave/evaluation.h"
+#include "wirewave/plots.h"
+#include "wirewave/scene.h"
 
 namespace {
 
@@ -179,4 +182,61 @@ TEST_CASE("new user: --vary takes START:STOP:COUNT or START:STOP:+STEP, and swee
   CHECK(negative.code == 2);
   CHECK(negative.err.find("is not a positive number") != std::string::npos);
   CHECK(!fs::exists(dir + "/a"));  // --check writes nothing
+}
+
+TEST_CASE("new user: figures: dropper passing at n v / L, displacements in mm, crops said, margins kept") {
+  using namespace wirewave;
+  const SceneDesc scene =
+      load_scene(wwtest::scene_path("en50318_2002_250.toml"), {parse_override("run.model=\"stiffness\"")});
+  // the shipped line: 9 droppers per 60 m span at 250 km/h, so a dropper every 60 / 9 m
+  REQUIRE(scene.catenary.droppers.positions_m.size() == 9);
+  const double expected = 9.0 * (250.0 / 3.6) / 60.0;  // 10.42 Hz, where the run's spectrum peaks
+  CHECK(dropper_passing_hz(scene) == Approx(expected).epsilon(1e-12));
+  const wwtest::SimRun run = wwtest::run_scene(scene);
+  const Evaluation eval = evaluate(run.model, run.rec);
+  const auto figures = standard_figures(run.model, run.rec, eval);
+  bool spectrum = false;
+  for (const auto& nf : figures) {
+    INFO(nf.name);
+    const Figure& f = nf.figure;
+    if (nf.name == "p0_force_spectrum") {
+      spectrum = true;
+      REQUIRE(f.marks_x.size() == 2);
+      CHECK(f.marks_x[1] == Approx(expected).epsilon(1e-12));
+      CHECK(f.caption.find("dropper passing n v / L = 9 x 69.44 m/s / 60 m = 10.42 Hz") != std::string::npos);
+    }
+    // one display unit per quantity: displacements and uplifts in mm
+    for (const Axis* a : {&f.x, &f.y_left, &f.y_right})
+      if (a->label.find("displacement") != std::string::npos || a->label.find("uplift") != std::string::npos)
+        CHECK(a->label.find("[mm]") != std::string::npos);
+    // figures along the line say that they leave the end spans out, and why
+    if (nf.name == "p0_force" || nf.name == "p0_displacement_force" || nf.name == "p0_wire_uplift")
+      CHECK(f.caption.find("Not drawn: the end spans (0-60 m, 540-600 m), where the wires end on their anchors") !=
+            std::string::npos);
+    // the paper's figure: the low-passed force in front of the faint raw one
+    if (nf.name == "p0_displacement_force") {
+      REQUIRE(f.series.size() == 3);
+      CHECK(f.series[0].light);
+      CHECK_FALSE(f.series[2].light);
+      CHECK(f.series[2].label.find("low-passed") != std::string::npos);
+    }
+  }
+  CHECK(spectrum);
+  // autoscale: a margin around the data, no negative part for data that is never negative
+  Figure f;
+  Series s;
+  s.x = {0, 1, 2};
+  s.y = {0.0, 4.0, 10.0};
+  f.series = {s};
+  FrameLayout l = layout_figure(f);
+  CHECK(l.y_left.lo == 0.0);
+  CHECK(l.y_left.hi > 10.0);
+  CHECK(l.y_left.hi <= 10.0 + 0.1 * 10.0);  // not far beyond the data
+  f.series[0].y = {50.0, 80.0, 200.0};
+  l = layout_figure(f);
+  CHECK(l.y_left.lo < 50.0);
+  CHECK(l.y_left.lo >= 50.0 - 0.1 * 150.0);
+  CHECK(l.y_left.hi > 200.0);
+  CHECK(l.y_left.hi <= 200.0 + 0.1 * 150.0);
+  for (double v : l.y_left.values) CHECK((v >= l.y_left.lo && v <= l.y_left.hi));
 }

@@ -30,6 +30,7 @@ struct LineFacts {
     double position_m = 0.0;        ///< from the span's first support [m]
     double length_m = 0.0;          ///< length in static equilibrium [m] (0 if not form-found)
     double static_tension_N = 0.0;  ///< tension in static equilibrium [N]
+    bool on_stitch_wire = false;    ///< hangs from the stitch wire, not the messenger (fe)
   };
   /// Droppers whose forces the model computes (fe, string_modal); empty for stiffness.
   std::vector<Dropper> droppers;

@@ -28,7 +28,8 @@ std::string spans_csv(const Metrics& metrics);
 /// elasticity.csv text: position_m, elasticity_m_N at every station in the evaluation window.
 std::string elasticity_csv(const Model& model);
 
-/// droppers.csv text (fe model): span, position_m, length_m, static_tension_N; "" for other models.
+/// droppers.csv text (fe model): span, position_m (from the span's first support), length_m,
+/// static_tension_N, hangs_from (messenger or stitch_wire); "" for other models.
 std::string droppers_csv(const Model& model);
 
 /// supports.csv text: time_s, then the contact-wire uplift at each steady arm in the window,

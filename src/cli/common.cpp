@@ -167,8 +167,8 @@ void Progress::operator()(double f, const std::string& detail) {
   const int width = 30, filled = static_cast<int>(f * width);
   const double left = f > 0 ? in_phase * (1 - f) / f : 0;
   const std::string label = phase_.empty() ? label_ : label_ + ": " + phase_;
-  // padded, so a shorter phase name overwrites a longer one's text
-  std::fprintf(stderr, "\r%-22s [%s%s] %3.0f%% %s %.0f s left   ", label.c_str(),
+  // ended with blanks, so a line of a shorter phase name covers a longer one's
+  std::fprintf(stderr, "\r%s [%s%s] %3.0f%% %s %.0f s left                ", label.c_str(),
                std::string(static_cast<std::size_t>(filled), '#').c_str(),
                std::string(static_cast<std::size_t>(width - filled), '.').c_str(), 100 * f, detail.c_str(), left);
   std::fflush(stderr);

@@ -160,10 +160,13 @@ std::string elasticity_csv(const Model& m) {
 
 std::string droppers_csv(const Model& m) {
   if (!m.line().form_found) return "";
-  std::string out = "span,position_m,length_m,static_tension_N\n";
-  char buf[96];
+  // position_m is measured from the span's first support (span 0 starts at the line's start);
+  // hangs_from says whether the dropper's upper end is on the messenger or a stitch wire
+  std::string out = "span,position_m,length_m,static_tension_N,hangs_from\n";
+  char buf[112];
   for (const auto& d : m.line().droppers) {
-    std::snprintf(buf, sizeof buf, "%d,%.4f,%.5f,%.3f\n", d.span, d.position_m, d.length_m, d.static_tension_N);
+    std::snprintf(buf, sizeof buf, "%d,%.4f,%.5f,%.3f,%s\n", d.span, d.position_m, d.length_m, d.static_tension_N,
+                  d.on_stitch_wire ? "stitch_wire" : "messenger");
     out += buf;
   }
   return out;

@@ -11,8 +11,9 @@ namespace wirewave {
 
 std::vector<ValidationCase> en50318_2002_cases() {
   const std::string source =
-      "[P] EN 50318:2002 reference results as tabulated by Wang, Liu et al., IEEE Trans., Table III "
-      "(reference/data.md section 1)";
+      "[P] EN 50318:2002 reference results as tabulated by Wang, Liu et al., \"An extended Habedank's "
+      "equation-based EMTP model of pantograph arcing considering pantograph-catenary interactions and train "
+      "speeds\", IEEE Transactions, Table III";
   auto ranges = [](double fm0, double fm1, double sd0, double sd1, double smax0, double smax1, double smin0,
                    double smin1, double amax0, double amax1, double amin0, double amin1, double up0, double up1) {
     return std::vector<AcceptanceRange>{

@@ -271,7 +271,7 @@ class FeModel final : public CatenaryModel {
     line.form_found = true;
     line.unknowns = "catenary";
     for (const auto& d : fe_->droppers())
-      line.droppers.push_back({d.span, d.position_m, d.length_m, d.static_tension_N});
+      line.droppers.push_back({d.span, d.position_m, d.length_m, d.static_tension_N, d.upper_local == SW_W});
   }
 
   std::unique_ptr<StepBuffers> make_scratch(const Model& m) const override {

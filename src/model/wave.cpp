@@ -19,7 +19,7 @@ WaveFacts wave_facts(const SceneDesc& s) {
   const double cw = f.contact_wave_speed_m_s;
   f.speed_ratio = v / cw;
   f.doppler_factor = (cw - v) / (cw + v);
-  // wave impedances Z = sqrt(T m); data.md section 4: r = Z_m / (Z_c + Z_m)
+  // wave impedances Z = sqrt(T m); docs/sources.md section 4: r = Z_m / (Z_c + Z_m)
   if (c.kind != CatenaryKind::SingleWire) {
     const double zc = std::sqrt(c.contact_wire.tension_N * c.contact_wire.mass_per_length_kg_m);
     const double zm = std::sqrt(c.messenger_wire.tension_N * c.messenger_wire.mass_per_length_kg_m);

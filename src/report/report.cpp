@@ -234,7 +234,11 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
   o << "</table><p>Data: <a href=\"metrics.json\">metrics.json</a>, <a href=\"spans.csv\">spans.csv</a>, <a "
        "href=\"series.csv\">series.csv</a>.</p></section>\n";
   // the paper's figures, then the engineering ones
-  o << "<section id=\"paper-figures\"><h2>The paper's figures</h2>\n";
+  o << "<section id=\"paper-figures\"><h2>The paper's figures</h2><p class=\"note\">The figures of the paper this "
+       "model follows, \u201cOverhead catenary system-pantograph coupled system dynamics modelling and "
+       "analysis\u201d (Fig. 3-8: head displacement and contact force against position, the contact wire's "
+       "uplift), drawn for this scene; the copy of the paper the project works from names no authors or "
+       "venue.</p>\n";
   for (const auto& f : figures)
     if (f.group == FigureGroup::Paper) o << figure_html(f);
   o << "</section>\n";

@@ -223,6 +223,18 @@ TEST_CASE("cli: a progress bar on a terminal once a run takes over a second, non
   CHECK(a.find("left EN 50318") == std::string::npos);  // the summary starts on its own line
   CHECK(a.find("\nEN 50318") != std::string::npos);
   CHECK(b.find("simulate [") == std::string::npos);
+  // the report's one bar goes through every phase, not only the simulation
+  const std::string report = std::string("'") + WIREWAVE_EXE + "' report '" +
+                             wwtest::scene_path("en50318_2002_250.toml") +
+                             "' --set run.time_step_s=1e-4 --set run.end_m=300 --set analysis.window_start_m=180 "
+                             "--set analysis.window_end_m=240 --set render.fps=10 -o '" +
+                             dir + "/rep'";
+  const std::string phases = dir + "/phases.txt";
+  REQUIRE(std::system(("script -qec \"" + report + "\" /dev/null > '" + phases + "'").c_str()) == 0);
+  const std::string c = wwtest::read_file(phases);
+  CHECK(c.find("report: simulation [") != std::string::npos);
+  CHECK(c.find("report: frames [") != std::string::npos);
+  CHECK(c.find("report: encoding [") != std::string::npos);
 }
 
 TEST_CASE("cli: plot writes every standard figure as PNG and SVG") {

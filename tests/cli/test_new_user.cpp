@@ -2,12 +2,14 @@
 // values, no follow-on errors, the indexed pantograph path, a quiet check, model-specific check
 // output, and the fe time-step warning. Each test fails without its fix.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "../helpers.h"
 #include "wirewave/evaluation.h"
+#include "wirewave/output.h"
 #include "wirewave/plots.h"
 #include "wirewave/scene.h"
 
@@ -141,6 +143,12 @@ TEST_CASE("new user: report --from DIR without a scene reports the folder's own 
   CHECK(html.find("static_force_N</td><td>110.0") != std::string::npos);
   // with the provenance the scene gave
   CHECK(html.find("[P] EN 50318:2002") != std::string::npos);
+  // its sources in words a reader without this repository understands, no file they lack
+  CHECK(html.find("Overhead catenary system-pantograph coupled system dynamics modelling and analysis") !=
+        std::string::npos);
+  CHECK(html.find("data.md") == std::string::npos);
+  CHECK(html.find("shared/") == std::string::npos);
+  CHECK(html.find("000_78") == std::string::npos);
   // no frames kept: the report says the animation was left out and how to get it
   CHECK(html.find("The animation was left out") != std::string::npos);
   CHECK(html.find("simulate SCENE --frames") != std::string::npos);
@@ -239,4 +247,27 @@ TEST_CASE("new user: figures: dropper passing at n v / L, displacements in mm, c
   CHECK(l.y_left.hi > 200.0);
   CHECK(l.y_left.hi <= 200.0 + 0.1 * 150.0);
   for (double v : l.y_left.values) CHECK((v >= l.y_left.lo && v <= l.y_left.hi));
+}
+
+TEST_CASE("new user: droppers.csv says where position_m is measured from and which droppers hang from a stitch wire") {
+  using namespace wirewave;
+  const SceneDesc scene = load_scene(wwtest::scene_path("stitched_350.toml"), {});
+  const Model m = build_model(scene);
+  const std::string csv = droppers_csv(m);
+  CHECK(csv.rfind("span,position_m,length_m,static_tension_N,hangs_from\n", 0) == 0);
+  // a dropper hangs from the stitch wire exactly when it lies within half the stitch wire's length
+  // of an inner support (the anchors at the line's ends carry no stitch wire)
+  const double L = scene.catenary.span_length_m, half = 0.5 * scene.catenary.stitch_wire.length_m;
+  int stitched = 0;
+  for (const auto& d : m.line().droppers) {
+    const double x = d.span * L + d.position_m;
+    bool near_inner_support = false;
+    for (int s = 1; s < scene.catenary.span_count; ++s) near_inner_support |= std::abs(x - s * L) < half;
+    INFO("span " << d.span << " at " << d.position_m << " m");
+    CHECK(d.on_stitch_wire == near_inner_support);
+    stitched += d.on_stitch_wire;
+  }
+  CHECK(stitched == 2 * (scene.catenary.span_count - 1));
+  CHECK(csv.find(",stitch_wire\n") != std::string::npos);
+  CHECK(csv.find(",messenger\n") != std::string::npos);
 }

@@ -734,3 +734,22 @@ TEST_CASE("sweep --fail-on-verdict: exit 3 when a case fails its verdict, the fa
               dir + "/ok' --quiet");
   CHECK(r.code == 0);
 }
+
+TEST_CASE("sweep: the study report of a two-parameter grid: a curve per value, units, names, wrapped failures") {
+  const std::string dir = wwtest::temp_dir("sweep_family");
+  auto r = run_cli("sweep " + en_scene() + " " + kGrid + " --no-case-reports -o '" + dir + "/out' --quiet");
+  REQUIRE(r.code == 0);
+  const std::string html = wwtest::read_file(dir + "/out/index.html");
+  // titled by the scene and what varies
+  CHECK(html.find("<h1>EN 50318:2002 reference model, 250 km/h: pantograph[0].static_force_N, run.speed_kmh</h1>") !=
+        std::string::npos);
+  // sd against each parameter, one curve per value of the other
+  CHECK(html.find("sd of leading against pantograph[0].static_force_N, one curve per run.speed_kmh") !=
+        std::string::npos);
+  CHECK(fs::exists(dir + "/out/p0_sd_family_vs_0.png"));
+  CHECK(fs::exists(dir + "/out/p0_sd_family_vs_1.png"));
+  // pantographs by name in the case table, which wraps its failure messages
+  CHECK(html.find("<th>leading sd [N]</th>") != std::string::npos);
+  CHECK(html.find("<div class=\"wide\"><table id=\"cases-table\">") != std::string::npos);
+  CHECK(html.find("#cases-table td{overflow-wrap:anywhere}") != std::string::npos);
+}

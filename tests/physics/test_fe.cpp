@@ -188,7 +188,7 @@ TEST_CASE("fe: pushed-up droppers go slack and never carry compression; contact 
 }
 
 TEST_CASE("fe: EN 50318:2002 reference case, every statistic inside its range at 250 and 300 km/h", "[slow]") {
-  // acceptance ranges [P] (reference/data.md section 1)
+  // acceptance ranges [P] (docs/sources.md section 1)
   struct Range {
     double lo, hi;
   };

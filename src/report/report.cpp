@@ -156,7 +156,7 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
       << "</td></tr>\n";
   }
   o << "</table><p class=\"note\">Marks: [S] read in a secondary public source that cites the standard (named); [A] "
-       "assumed, not read in a standard; [P] peer-reviewed. The sets and their format: docs/criteria.md.</p></div>\n";
+       "assumed, not read in a standard; [P] peer-reviewed. The sets and their format: wirewave's criteria notes (docs/criteria.md of its source; the shipped sets are in share/wirewave/criteria of an install).</p></div>\n";
   for (const auto& f : figures)
     if (f.name == "mean_force_speed") o << figure_html(f);
   // the EN 50318 ranges only for the reference case unchanged

@@ -23,7 +23,7 @@ constexpr int kMaxNesting = 16;
 /// Longest name (scene, pantograph), in bytes: a title, not a document (the longest shipped: 59).
 constexpr std::size_t kMaxNameBytes = 256;
 
-/// Longest free text (description, provenance source), in bytes: a paragraph (the longest shipped: 137).
+/// Longest free text (description, provenance source), in bytes: a paragraph (the longest shipped: 205).
 constexpr std::size_t kMaxTextBytes = 4096;
 
 /// Most pantographs in a scene: a train raises 1 to 4; a scene of 250 000 empty [[pantograph]] tables

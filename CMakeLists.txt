@@ -153,12 +153,14 @@ if(WIREWAVE_BUILD_VIZ)
     src/render/frames.cpp
     src/render/draw_list.cpp
     src/render/gl_backend.cpp
+    src/render/render_frames.cpp
     src/render/video.cpp
   )
   add_library(wirewave::viz ALIAS wirewave_viz)
   set_target_properties(wirewave_viz PROPERTIES EXPORT_NAME viz POSITION_INDEPENDENT_CODE ON)
+  find_package(Threads REQUIRED)  # render_frames draws frames on several threads
   target_link_libraries(wirewave_viz PUBLIC wirewave_core PRIVATE Eigen3::Eigen PkgConfig::WIREWAVE_CAIRO PkgConfig::WIREWAVE_PNG
-                                                                  PkgConfig::WIREWAVE_OSMESA)
+                                                                  PkgConfig::WIREWAVE_OSMESA Threads::Threads)
 endif()
 
 if(WIREWAVE_BUILD_APP)

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -151,6 +152,19 @@ class FrameRenderer {
 /// report's preview, which encodes in about half the processor time at a similar size and
 /// quality on these flat-coloured frames (measured in docs/report.md, "Speed").
 enum class VideoEncoding { Quality, Fast };
+
+/// How many renderers render_frames uses by default: one per core, at most 4.
+int frame_workers();
+
+/// Draw frames 0 .. count-1 with `workers` renderers, each in its own thread and GL context, and
+/// hand each frame (top-down BGRA) to `consume` in frame order on the calling thread, with at
+/// most two frames per worker in flight. `build(k)` makes frame k's draw list on a worker thread
+/// (it may only read what it shares). Each frame is drawn alone by one renderer, so the bytes do
+/// not depend on the number of workers. A worker's error, or an exception from `consume`, stops
+/// every worker and is rethrown here.
+void render_frames(int width, int height, std::size_t count, int workers,
+                   const std::function<DrawList(std::size_t)>& build,
+                   const std::function<void(std::size_t, const std::vector<std::uint8_t>&)>& consume);
 
 /// Pipe BGRA frames into ffmpeg (H.264 MP4). Throws RunError if ffmpeg is missing or fails.
 class VideoWriter {

@@ -149,24 +149,26 @@ int render(const RenderArgs& given) {
   write_dir_atomically(
       a.out_dir,
       [&](const std::string& dir) {
-        FrameRenderer renderer(o.width_px, o.height_px);
         std::unique_ptr<VideoWriter> video;
         const std::string mp4 = dir + "/" + (a.format == "gif" ? "video.tmp.mp4" : "video.mp4");
         if (a.format != "png") video = std::make_unique<VideoWriter>(mp4, o.width_px, o.height_px, fps);
         Progress bar(a.quiet, "render");
-        for (std::size_t k = 0; k < frames.size(); ++k) {
-          const auto& px = renderer.render(build_draw_list(line, frames[k], o));
-          if (video) {
-            video->add(px);
-            if (k == poster) write_png(dir + "/poster.png", px.data(), o.width_px, o.height_px, o.width_px * 4);
-          } else {
-            char name[32];
-            std::snprintf(name, sizeof name, "/frame_%05zu.png", k);
-            write_png(dir + name, px.data(), o.width_px, o.height_px, o.width_px * 4);
-          }
-          bar(static_cast<double>(k + 1) / static_cast<double>(frames.size()));
-          check_interrupt();  // SIGINT/SIGTERM: stop between frames
-        }
+        // drawn by renderers in parallel, written in frame order
+        render_frames(
+            o.width_px, o.height_px, frames.size(), frame_workers(),
+            [&](std::size_t k) { return build_draw_list(line, frames[k], o); },
+            [&](std::size_t k, const std::vector<std::uint8_t>& px) {
+              if (video) {
+                video->add(px);
+                if (k == poster) write_png(dir + "/poster.png", px.data(), o.width_px, o.height_px, o.width_px * 4);
+              } else {
+                char name[32];
+                std::snprintf(name, sizeof name, "/frame_%05zu.png", k);
+                write_png(dir + name, px.data(), o.width_px, o.height_px, o.width_px * 4);
+              }
+              bar(static_cast<double>(k + 1) / static_cast<double>(frames.size()));
+              check_interrupt();  // SIGINT/SIGTERM: stop between frames
+            });
         if (video) video->close();
         if (a.format == "gif") {
           gif_from_video(mp4, dir + "/preview.gif", std::min(o.width_px, 480), std::min(fps, 15.0));

@@ -97,10 +97,16 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec, 
     for (std::size_t k = 0; k < pos.size() && k < force_N.size(); ++k)
       if (!shown(pos[k])) hidden = std::max(hidden, force_N[k]);
     char buf[300];
-    std::snprintf(buf, sizeof buf,
-                  "Not drawn: the end spans (0-%.0f m, %.0f-%.0f m), where the wires end on their anchors (raw "
-                  "contact force up to %.0f N there); series.csv has every sample.",
-                  L, line - L, line, hidden);
+    if (force_N.empty())
+      std::snprintf(buf, sizeof buf,
+                    "Not drawn: the end spans (0-%.0f m, %.0f-%.0f m), where the wires end on their anchors; "
+                    "wire_shapes.csv has every station.",
+                    L, line - L, line);
+    else
+      std::snprintf(buf, sizeof buf,
+                    "Not drawn: the end spans (0-%.0f m, %.0f-%.0f m), where the wires end on their anchors (raw "
+                    "contact force up to %.0f N there); series.csv has every sample.",
+                    L, line - L, line, hidden);
     return std::string(buf);
   };
   // displacements are drawn in mm in every figure
@@ -314,6 +320,7 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec, 
       f.series.push_back(w);
     }
     f.marks_x = {w0, w1};
+    f.caption = crop_caption({}, {});
     out.push_back({"wire_shapes", f, FigureGroup::Paper});
   }
   // engineering: the EN 50318 acceptance ranges, when the scene is a validation case

@@ -72,9 +72,10 @@ figure{margin:1em 0}figure img{width:100%;border:1px solid #ddd}figcaption{font-
 const char* report_css() { return kStyle; }
 
 std::string figure_html(const NamedFigure& f) {
-  return "<figure><img src=\"" + f.name + ".png\" alt=\"" + html_escape(f.figure.title) + "\"><figcaption>" +
-         html_escape(f.figure.title) + (f.figure.caption.empty() ? "" : ". " + html_escape(f.figure.caption)) +
-         " (<a href=\"" + f.name + ".svg\">SVG</a>)</figcaption></figure>\n";
+  // the figure's caption is drawn under its plot, so the page's caption is its title alone
+  return "<figure><img src=\"" + f.name + ".png\" alt=\"" + html_escape(f.figure.title) +
+         (f.figure.caption.empty() ? "" : ". " + html_escape(f.figure.caption)) + "\"><figcaption>" +
+         html_escape(f.figure.title) + " (<a href=\"" + f.name + ".svg\">SVG</a>)</figcaption></figure>\n";
 }
 
 namespace {
@@ -156,7 +157,8 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
       << "</td></tr>\n";
   }
   o << "</table><p class=\"note\">Marks: [S] read in a secondary public source that cites the standard (named); [A] "
-       "assumed, not read in a standard; [P] peer-reviewed. The sets and their format: wirewave's criteria notes (docs/criteria.md of its source; the shipped sets are in share/wirewave/criteria of an install).</p></div>\n";
+       "assumed, not read in a standard; [P] peer-reviewed. The sets and their format: wirewave's criteria notes "
+       "(docs/criteria.md of its source; the shipped sets are in share/wirewave/criteria of an install).</p></div>\n";
   for (const auto& f : figures)
     if (f.name == "mean_force_speed") o << figure_html(f);
   // the EN 50318 ranges only for the reference case unchanged

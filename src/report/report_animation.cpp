@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "wirewave/interrupt.h"
 #include "wirewave/png.h"
 #include "wirewave/render.h"
 #include "wirewave/report.h"
@@ -75,7 +76,6 @@ ReportAnimation write_report_animation(const std::string& dir, const Model& m, c
   }
 
   // every frame into the video; the key frames as PNGs
-  FrameRenderer renderer(o.width_px, o.height_px);
   std::unique_ptr<VideoWriter> video;
   if (ffmpeg_available()) {
     video = std::make_unique<VideoWriter>(dir + "/animation.mp4", o.width_px, o.height_px, fps, VideoEncoding::Fast);
@@ -93,16 +93,24 @@ ReportAnimation write_report_animation(const std::string& dir, const Model& m, c
     a.note = "ffmpeg is not installed, so this report has no video (apt-get install ffmpeg); the key frames are below.";
   }
   const char* names[] = {"keyframe_max_uplift.png", "keyframe_contact_loss.png", "keyframe_support.png"};
-  for (std::size_t k = 0; k < frames.size(); ++k) {
-    const bool key = std::any_of(keys.begin(), keys.end(), [&](const auto& kv) { return kv.first == k; });
-    if (!video && !key) continue;
-    const auto& px = renderer.render(build_draw_list(line, frames[k], o));
-    if (video) video->add(px);
-    for (std::size_t j = 0; j < keys.size(); ++j)
-      if (keys[j].first == k && !keys[j].second.empty())
-        write_png(dir + "/" + names[j], px.data(), o.width_px, o.height_px, o.width_px * 4);
-    progress("frames", static_cast<double>(k + 1) / static_cast<double>(frames.size()));
-  }
+  // with a video every frame, drawn by renderers in parallel and taken in order; without, the
+  // key frames alone
+  std::vector<std::size_t> drawn;
+  for (std::size_t k = 0; k < frames.size(); ++k)
+    if (video || std::any_of(keys.begin(), keys.end(), [&](const auto& kv) { return kv.first == k; }))
+      drawn.push_back(k);
+  render_frames(
+      o.width_px, o.height_px, drawn.size(), frame_workers(),
+      [&](std::size_t i) { return build_draw_list(line, frames[drawn[i]], o); },
+      [&](std::size_t i, const std::vector<std::uint8_t>& px) {
+        const std::size_t k = drawn[i];
+        if (video) video->add(px);
+        for (std::size_t j = 0; j < keys.size(); ++j)
+          if (keys[j].first == k && !keys[j].second.empty())
+            write_png(dir + "/" + names[j], px.data(), o.width_px, o.height_px, o.width_px * 4);
+        progress("frames", static_cast<double>(i + 1) / static_cast<double>(drawn.size()));
+        check_interrupt();  // SIGINT/SIGTERM: stop between frames
+      });
   for (std::size_t j = 0; j < keys.size(); ++j)
     if (!keys[j].second.empty()) a.key_frames.push_back({names[j], keys[j].second});
   if (keys[1].second.empty()) a.remark = "No contact loss in the whole run, so no key frame of one.";

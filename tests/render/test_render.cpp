@@ -285,3 +285,45 @@ TEST_CASE("render: every model animates: fe and string_modal with their dropper 
       CHECK(loaded > 30);
   }
 }
+
+TEST_CASE("render: frames drawn by several renderers at once are the bytes of one, in order; errors stop them") {
+  // a head moving along the line, so every frame differs from the others
+  std::vector<Synthetic> states;
+  for (int k = 0; k < 7; ++k) states.push_back(synthetic(70.0 + 12.0 * k));
+  const auto build = [&](std::size_t k) {
+    return build_draw_list(states[k].line, states[k].state, options(View::Follow));
+  };
+  std::vector<std::vector<std::uint8_t>> one, three;
+  std::vector<std::size_t> order;
+  render_frames(320, 180, states.size(), 1, build,
+                [&](std::size_t, const std::vector<std::uint8_t>& px) { one.push_back(px); });
+  render_frames(320, 180, states.size(), 3, build, [&](std::size_t k, const std::vector<std::uint8_t>& px) {
+    order.push_back(k);
+    three.push_back(px);
+  });
+  REQUIRE(one.size() == states.size());
+  REQUIRE(three.size() == states.size());
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    INFO("frame " << k);
+    CHECK(order[k] == k);
+    CHECK(three[k] == one[k]);
+    if (k > 0) CHECK(one[k] != one[k - 1]);
+  }
+  // a draw list that fails on a worker, and a consumer that throws: rethrown here, workers joined
+  CHECK_THROWS_WITH(render_frames(
+                        320, 180, 6, 2,
+                        [&](std::size_t k) -> DrawList {
+                          if (k == 3) throw std::runtime_error("frame 3 cannot be built");
+                          return build(k);
+                        },
+                        [](std::size_t, const std::vector<std::uint8_t>&) {}),
+                    "frame 3 cannot be built");
+  std::size_t taken = 0;
+  CHECK_THROWS_WITH(render_frames(320, 180, 6, 2, build,
+                                  [&](std::size_t k, const std::vector<std::uint8_t>&) {
+                                    ++taken;
+                                    if (k == 1) throw std::runtime_error("stop");
+                                  }),
+                    "stop");
+  CHECK(taken == 2);
+}

@@ -150,7 +150,7 @@ class FrameRenderer {
 /// How x264 spends its time: `Quality` (preset veryfast, the default rate factor 23) for videos
 /// made to be kept (render --format mp4); `Fast` (preset ultrafast, rate factor 28) for the
 /// report's preview, which encodes in about half the processor time at a similar size and
-/// quality on these flat-coloured frames (measured in docs/report.md, "Speed").
+/// quality on these flat-coloured frames (measured in docs/report.md, "The animation").
 enum class VideoEncoding { Quality, Fast };
 
 /// How many renderers render_frames uses by default: one per core, at most 4.

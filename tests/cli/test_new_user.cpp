@@ -11,6 +11,7 @@
 #include "wirewave/evaluation.h"
 #include "wirewave/output.h"
 #include "wirewave/plots.h"
+#include "wirewave/render.h"
 #include "wirewave/scene.h"
 
 namespace {
@@ -270,4 +271,24 @@ TEST_CASE("new user: droppers.csv says where position_m is measured from and whi
   CHECK(stitched == 2 * (scene.catenary.span_count - 1));
   CHECK(csv.find(",stitch_wire\n") != std::string::npos);
   CHECK(csv.find(",messenger\n") != std::string::npos);
+}
+
+TEST_CASE("new user: the report's animation is at most 960 px wide and has a GIF only when asked", "[slow]") {
+  if (!wirewave::ffmpeg_available()) {
+    WARN("skipped: ffmpeg not found");
+    return;
+  }
+  const std::string dir = wwtest::temp_dir("report-gif");
+  const std::string base = "report '" + kScene + "' --set run.model=stiffness --set render.fps=5 -q -o '" + dir;
+  // the scene's 1280 x 720, scaled to 960 x 540 for the page
+  REQUIRE(wwtest::run_cli(base + "/plain'").code == 0);
+  const std::string plain = wwtest::read_file(dir + "/plain/index.html");
+  CHECK(plain.find("Follow view, 960 x 540 px at 5 frames/s") != std::string::npos);
+  CHECK(plain.find("render size (1280 x 720 px)") != std::string::npos);
+  CHECK(!fs::exists(dir + "/plain/animation.gif"));
+  CHECK(plain.find("animation.gif") == std::string::npos);
+  REQUIRE(wwtest::run_cli(base + "/gif' --gif").code == 0);
+  CHECK(wwtest::read_file(dir + "/gif/animation.gif").compare(0, 6, "GIF89a") == 0);
+  CHECK(wwtest::read_file(dir + "/gif/index.html").find("<a href=\"animation.gif\">a GIF preview</a>") !=
+        std::string::npos);
 }

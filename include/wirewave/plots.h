@@ -1,11 +1,17 @@
 #pragma once
 // The standard figures of a run, built from its recording (plots never touch solver state).
+#include <array>
 #include <vector>
 
 #include "wirewave/evaluation.h"
 #include "wirewave/figure.h"
 
 namespace wirewave {
+
+/// The stretch of line [m] the figures draw and the report animates: the whole line, or, on a line
+/// of four spans or more, the line without its end spans, where the wires end on their anchors
+/// (whose force spikes would set every scale; series.csv keeps every sample).
+std::array<double, 2> drawn_range_m(const SceneDesc& scene);
 
 /// The frequency at which the pantograph passes droppers, n v / L for n droppers per span of
 /// length L (their mean spacing along the line), in Hz; 0 for a line without droppers.

@@ -68,6 +68,12 @@ Figure mean_force_speed_figure(const CriteriaSet& set, const std::vector<SpeedPo
   return f;
 }
 
+std::array<double, 2> drawn_range_m(const SceneDesc& scene) {
+  const double L = scene.catenary.span_length_m, line = scene.catenary.line_length_m();
+  if (scene.catenary.span_count < 4) return {-1e300, 1e300};
+  return {L, line - L};
+}
+
 double dropper_passing_hz(const SceneDesc& scene) {
   const auto n = static_cast<double>(scene.catenary.droppers.positions_m.size());
   return n * scene.run.speed_m_s() / scene.catenary.span_length_m;
@@ -81,8 +87,9 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec, 
   // the end spans run into the anchors, whose spikes would set the scale: lines of four spans
   // or more are drawn without them
   const double L = m.scene().catenary.span_length_m, line = m.scene().catenary.line_length_m();
-  const bool crop = m.scene().catenary.span_count >= 4;
-  auto shown = [&](double x) { return !crop || (x >= L && x <= line - L); };
+  const auto range = drawn_range_m(m.scene());
+  const bool crop = range[0] > 0;
+  auto shown = [&](double x) { return x >= range[0] && x <= range[1]; };
   auto cropped = [&](const std::vector<double>& pos, const std::vector<double>& val, Series& s) {
     for (std::size_t k = 0; k < pos.size(); ++k)
       if (shown(pos[k])) {

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "wirewave/interrupt.h"
+#include "wirewave/plots.h"
 #include "wirewave/png.h"
 #include "wirewave/render.h"
 #include "wirewave/report.h"
@@ -81,30 +82,44 @@ ReportAnimation write_report_animation(const std::string& dir, const Model& m, c
     video = std::make_unique<VideoWriter>(dir + "/animation.mp4", o.width_px, o.height_px, fps, VideoEncoding::Fast);
     a.video = "animation.mp4";
     if (options.gif) a.gif = "animation.gif";
-    char caption[400];
+    char caption[600];
     std::snprintf(caption, sizeof caption,
                   "Follow view, %d x %d px at %.6g frames/s (frame k at t = k / %.6g s), uplift magnified x%g. "
-                  "wirewave render SCENE --format mp4 draws it at the scene's render size (%d x %d px) and with "
-                  "the other views.",
+                  "wirewave render SCENE --format mp4 draws it at the scene's render size (%d x %d px), for the "
+                  "whole run and with the other views.",
                   o.width_px, o.height_px, fps, fps, o.vertical_exaggeration, m.scene().render.width_px,
                   m.scene().render.height_px);
     a.caption = caption;
+    const auto shown = drawn_range_m(m.scene());
+    if (shown[0] > 0) {
+      std::snprintf(caption, sizeof caption,
+                    " As the figures, it leaves out the end spans, where the wires end on their anchors: it shows "
+                    "the leading head from %.0f m to %.0f m.",
+                    shown[0], shown[1]);
+      a.caption += caption;
+    }
   } else {
     a.note = "ffmpeg is not installed, so this report has no video (apt-get install ffmpeg); the key frames are below.";
   }
   const char* names[] = {"keyframe_max_uplift.png", "keyframe_contact_loss.png", "keyframe_support.png"};
   // with a video every frame, drawn by renderers in parallel and taken in order; without, the
   // key frames alone
+  // (the video shows the stretch the figures draw: without the end spans' anchors)
+  const auto range = drawn_range_m(m.scene());
+  auto in_range = [&](std::size_t k) {
+    const double x = frames[k].pantographs[0].position_m;
+    return x >= range[0] && x <= range[1];
+  };
   std::vector<std::size_t> drawn;
   for (std::size_t k = 0; k < frames.size(); ++k)
-    if (video || std::any_of(keys.begin(), keys.end(), [&](const auto& kv) { return kv.first == k; }))
+    if ((video && in_range(k)) || std::any_of(keys.begin(), keys.end(), [&](const auto& kv) { return kv.first == k; }))
       drawn.push_back(k);
   render_frames(
       o.width_px, o.height_px, drawn.size(), frame_workers(),
       [&](std::size_t i) { return build_draw_list(line, frames[drawn[i]], o); },
       [&](std::size_t i, const std::vector<std::uint8_t>& px) {
         const std::size_t k = drawn[i];
-        if (video) video->add(px);
+        if (video && in_range(k)) video->add(px);
         for (std::size_t j = 0; j < keys.size(); ++j)
           if (keys[j].first == k && !keys[j].second.empty())
             write_png(dir + "/" + names[j], px.data(), o.width_px, o.height_px, o.width_px * 4);

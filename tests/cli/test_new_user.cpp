@@ -3,6 +3,7 @@
 // output, and the fe time-step warning. Each test fails without its fix.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -285,6 +286,19 @@ TEST_CASE("new user: the report's animation is at most 960 px wide and has a GIF
   const std::string plain = wwtest::read_file(dir + "/plain/index.html");
   CHECK(plain.find("Follow view, 960 x 540 px at 5 frames/s") != std::string::npos);
   CHECK(plain.find("render size (1280 x 720 px)") != std::string::npos);
+  // the stretch the figures draw: the end spans' anchors left out, and said
+  CHECK(plain.find("it shows the leading head from 60 m to 540 m") != std::string::npos);
+  // frames k / 5 s with the head at 60-540 m: 34 of the run's 44 (counted by ffprobe)
+  const std::string probe = dir + "/frames.txt";
+  if (std::system(("ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of "
+                   "csv=p=0 '" +
+                   dir + "/plain/animation.mp4' > '" + probe + "'")
+                      .c_str()) == 0) {
+    const double v = 250.0 / 3.6;
+    int expected = 0;
+    for (int k = 0; k <= 43; ++k) expected += (k / 5.0 * v >= 60.0 && k / 5.0 * v <= 540.0) ? 1 : 0;
+    CHECK(std::stoi(wwtest::read_file(probe)) == expected);
+  }
   CHECK(!fs::exists(dir + "/plain/animation.gif"));
   CHECK(plain.find("animation.gif") == std::string::npos);
   REQUIRE(wwtest::run_cli(base + "/gif' --gif").code == 0);

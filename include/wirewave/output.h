@@ -72,11 +72,10 @@ struct SimulationFiles {
 /// anything is allocated).
 SimulationFiles read_simulation_files(const std::string& dir, const Model& model);
 
-/// The scene a simulate folder was made from, as scene text rebuilt from its run.toml (every
-/// resolved value, given or defaulted, and the provenance): load it with load_scene_text(text,
-/// dir + "/run.toml") and the folder matches it by construction. Throws SceneError (at run.toml)
-/// when the file is missing or holds no [scene] table of strings.
-std::string folder_scene_text(const std::string& dir);
+/// The file of a simulate (or report) folder that holds the scene it was made from, every value
+/// exact and the provenance with it (scene_text): `wirewave simulate DIR/scene.toml` runs the
+/// same run, and `report`, `plot` and `render --from DIR` without a scene read it.
+inline constexpr const char* kFolderSceneFile = "scene.toml";
 
 /// Write `text` to `path`; throws std::runtime_error if it cannot.
 void write_text_file(const std::string& path, const std::string& text);

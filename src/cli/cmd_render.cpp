@@ -106,7 +106,7 @@ void check_budget(const RenderArgs& a, const SceneDesc& scene, const Model& mode
 int render(const RenderArgs& given) {
   // the scene: the one given, with --from alone the folder's own, else the bundled default
   RenderArgs a = given;
-  if (a.scene.empty() && !a.from_dir.empty()) a.folder_scene = a.from_dir;
+  static_cast<SceneArgs&>(a) = with_folder_scene(given, given.from_dir);
   const std::vector<std::string> inputs = {scene_path_of(a), a.from_dir};
   check_output_dir(a.out_dir, inputs);  // refused before the run, not after it
   const SceneDesc scene = load_with_options(a);

@@ -25,7 +25,7 @@ struct ReportArgs : SceneArgs {
 // the scene with every model: the report's own run where the model is the scene's, a fresh
 // run with run.model replaced otherwise; a model that refuses the scene or fails is recorded.
 // Each keeps its traces only (the figures overlay them), not the wire snapshots.
-std::vector<ComparedModel> compare_models(const SceneArgs& args, const CompletedRun& own) {
+std::vector<ComparedModel> compare_models(const SceneArgs& args, const CompletedRun& own, Progress& bar) {
   std::vector<ComparedModel> out;
   for (const char* model : {"stiffness", "string_modal", "fe"}) {
     ComparedModel c;
@@ -35,7 +35,7 @@ std::vector<ComparedModel> compare_models(const SceneArgs& args, const Completed
       if (name_of(own.scene.run.model) != std::string(model)) {
         SceneArgs other = args;
         other.sets.push_back(std::string("run.model=\"") + model + "\"");
-        fresh = run_scene(other, model);
+        fresh = run_scene(other, std::string("simulation with ") + model, false, &bar);
       }
       const CompletedRun& run = fresh ? *fresh : own;
       c.rec.pantographs = run.rec.pantographs;
@@ -63,7 +63,9 @@ int report(const ReportArgs& args) {
   std::string dir = args.out_dir;
   if (dir.empty()) {
     const bool own_scene = args.scene.empty() && !args.from_dir.empty();
-    const std::string stem = own_scene ? fs::path(args.from_dir).lexically_normal().filename().string()
+    // (a folder given with a trailing slash names itself by its last part)
+    const fs::path from = fs::path(args.from_dir).lexically_normal();
+    const std::string stem = own_scene ? (from.has_filename() ? from : from.parent_path()).filename().string()
                                        : fs::path(scene_file).stem().string();
     if (stem.empty() || stem == "." || stem == "..")
       throw scene_error({scene_file, 0, 0}, "--output",
@@ -76,7 +78,7 @@ int report(const ReportArgs& args) {
   Progress bar(args.quiet, "report");
   const CompletedRun run = args.from_dir.empty() ? run_scene(scene_args, "simulation", !args.no_animation, &bar)
                                                  : reuse_run(scene_args, args.from_dir);
-  const auto compared = args.compare_models ? compare_models(scene_args, run) : std::vector<ComparedModel>{};
+  const auto compared = args.compare_models ? compare_models(scene_args, run, bar) : std::vector<ComparedModel>{};
   // the animation; from a simulate folder without frames (no simulate --frames), the report
   // says that it was left out and how to get it
   AnimationMaker animation;

@@ -75,7 +75,7 @@ void tell_before_run(const SceneArgs& args, const Model& m) {
 }
 
 std::string scene_path_of(const SceneArgs& args) {
-  if (!args.folder_scene.empty()) return args.folder_scene + "/run.toml";
+  if (!args.folder_scene.empty()) return args.folder_scene + "/" + kFolderSceneFile;
   return args.scene.empty() ? default_scene_path() : args.scene;
 }
 
@@ -88,9 +88,14 @@ SceneArgs with_folder_scene(const SceneArgs& args, const std::string& from_dir) 
 SceneDesc load(const SceneArgs& args) {
   std::vector<Override> overrides;
   for (const auto& s : args.sets) overrides.push_back(parse_override(s));
-  if (!args.folder_scene.empty())
-    return load_scene_text(folder_scene_text(args.folder_scene), scene_path_of(args), overrides);
-  return load_scene(scene_path_of(args), overrides);
+  const std::string path = scene_path_of(args);
+  std::error_code ec;
+  if (!args.folder_scene.empty() && !std::filesystem::is_regular_file(path, ec))
+    throw scene_error({args.folder_scene, 0, 0}, "--from",
+                      "the folder has no " + std::string(kFolderSceneFile) +
+                          " (it is not a simulate or report folder, or an older wirewave made it): give the scene "
+                          "it was made from");
+  return load_scene(path, overrides);
 }
 
 CompletedRun run_scene(const SceneArgs& args, const std::string& label, bool frames, Progress* shared_bar) {

@@ -19,8 +19,8 @@ struct SceneArgs {
   std::vector<std::string> sets;
   bool quiet = false;
   bool no_budget = false;  ///< --no-budget: run whatever the estimated cost (wirewave/run_cost.h)
-  /// A simulate folder whose own scene (rebuilt from its run.toml) is the scene, when no SCENE is
-  /// given with --from; "" otherwise.
+  /// A simulate folder whose own scene (its scene.toml) is the scene, when no SCENE is given with
+  /// --from; "" otherwise.
   std::string folder_scene;
 };
 
@@ -36,8 +36,8 @@ void tell_before_run(const SceneArgs& args, const Model& model);
 /// Add SCENE (positional; optional when `default_scene` is not empty), --set and --quiet.
 void add_scene_args(CLI::App* app, SceneArgs& args, bool scene_required = true);
 
-/// The scene file a command reads (the folder's run.toml for a folder scene, the bundled default
-/// when none is given).
+/// The scene file a command reads (the folder's scene.toml for a folder scene, the bundled
+/// default when none is given).
 std::string scene_path_of(const SceneArgs& args);
 
 /// Load the scene with its overrides (throws SceneError).

@@ -243,9 +243,6 @@ std::string run_toml(const Model& m, const Recording& rec) {
     << "\nwall_time_s = " << num(rec.wall_time_s) << "\nmin_dropper_force_N = " << num(rec.min_dropper_force_N)
     << "\n\n# every resolved scene value\n[scene]\n";
   for (const auto& [key, value] : m.scene().value_text) o << json_string(key) << " = " << json_string(value) << "\n";
-  // (report --from rebuilds the scene from the values and these, so its report names the sources)
-  o << "\n# the provenance of the scene's values, as the scene gave it\n[provenance]\n";
-  for (const auto& [key, text] : m.scene().provenance) o << json_string(key) << " = " << json_string(text) << "\n";
   return o.str();
 }
 
@@ -260,6 +257,11 @@ void write_simulation_files(const std::string& dir, const Model& m, const Record
   write_text_file(dir + "/supports.csv", supports_csv(rec));
   write_text_file(dir + "/wire_shapes.csv", wire_shapes_csv(m, rec));
   write_text_file(dir + "/run.toml", run_toml(m, rec));
+  write_text_file(dir + "/" + kFolderSceneFile,
+                  "# The scene this folder was made from (every value exact, --set values included): `wirewave "
+                  "simulate` of it\n# gives the same run; `report`, `plot` and `render --from` this folder read it "
+                  "when no scene is given.\n" +
+                      scene_text(m.scene()));
 }
 
 void write_text_file(const std::string& path, const std::string& text) {

@@ -285,45 +285,6 @@ void read_wire_shapes(const std::string& path, const Model& m, const std::vector
 }
 }  // namespace
 
-std::string folder_scene_text(const std::string& dir) {
-  const std::string run_path = dir + "/run.toml";
-  toml::table run = parse_toml_file(run_path, "run.toml");
-  const toml::table* values = run["scene"].as_table();
-  if (!values) fail(run_path, 0, 0, "scene", "table missing (expected every resolved scene value)");
-  // the values: dotted keys at the top, each pantograph's in its own [[pantograph]] table, in order
-  std::ostringstream top;
-  std::map<int, std::ostringstream> pantographs;
-  for (const auto& [key, value] : *values) {
-    const std::string k(key.str());
-    const auto* text = value.as_string();
-    if (!text)
-      fail(run_path, static_cast<int>(value.source().begin.line), 1, "scene." + k,
-           "not a string (expected the value's TOML text; run `wirewave simulate` again)");
-    if (k.compare(0, 11, "pantograph[") == 0) {
-      const std::size_t close = k.find("].");
-      int index = -1;
-      try {
-        index = close == std::string::npos ? -1 : std::stoi(k.substr(11, close - 11));
-      } catch (const std::exception&) {
-      }
-      if (index < 0 || index >= 64)
-        fail(run_path, static_cast<int>(value.source().begin.line), 1, "scene." + k, "not a pantograph key");
-      pantographs[index] << k.substr(close + 2) << " = " << text->get() << "\n";
-    } else {
-      top << k << " = " << text->get() << "\n";
-    }
-  }
-  std::string out = top.str();
-  for (const auto& [index, table] : pantographs) out += "\n[[pantograph]]\n" + table.str();
-  if (const toml::table* prov = run["provenance"].as_table()) {
-    out += "\n[provenance]\n";
-    for (const auto& [key, value] : *prov)
-      if (const auto* text = value.as_string())
-        out += json_string(std::string(key.str())) + " = " + json_string(text->get()) + "\n";
-  }
-  return out;
-}
-
 SimulationFiles read_simulation_files(const std::string& dir, const Model& m) {
   // run.toml: the scene it was made from must be this one, value for value
   const std::string run_path = dir + "/run.toml";

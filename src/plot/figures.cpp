@@ -116,6 +116,10 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec, 
                     L, line - L, line, hidden);
     return std::string(buf);
   };
+  // the filtered force's name, with its cut-off as given (12.5 Hz stays 12.5)
+  char cut[48];
+  std::snprintf(cut, sizeof cut, "low-passed %g Hz", m.scene().analysis.lowpass_hz);
+  const std::string lowpassed = cut;
   // displacements are drawn in mm in every figure
   auto in_mm = [](const std::vector<double>& m_values) {
     std::vector<double> mm(m_values.size());
@@ -142,8 +146,7 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec, 
       c.light = true;
       cropped(tr.position_m, tr.contact_force_N, c);
       c.right_axis = true;
-      fil.label =
-          "contact force (low-passed " + std::to_string(static_cast<int>(m.scene().analysis.lowpass_hz)) + " Hz)";
+      fil.label = "contact force (" + lowpassed + ")";
       fil.color = 1;
       cropped(tr.position_m, filtered[i], fil);
       fil.right_axis = true;
@@ -177,7 +180,7 @@ std::vector<NamedFigure> standard_figures(const Model& m, const Recording& rec, 
       raw.label = "raw";
       raw.color = 1;
       raw.light = true;
-      fil.label = "low-passed " + std::to_string(static_cast<int>(m.scene().analysis.lowpass_hz)) + " Hz";
+      fil.label = lowpassed;
       fil.color = 1;
       cropped(tr.position_m, tr.contact_force_N, raw);
       cropped(tr.position_m, filtered[i], fil);

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <mutex>
 #include <stdexcept>
 
 #include "wirewave/error.h"
@@ -175,7 +176,10 @@ FrameRenderer::FrameRenderer(int width, int height) : impl_(std::make_unique<Imp
   Impl& r = *impl_;
   r.w = width;
   r.h = height;
-  ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);  // Mesa would write a cache under $HOME
+  // Mesa would write a cache under $HOME; set once, before any renderer's thread is inside Mesa
+  // (renderers are made on several threads at once by render_frames)
+  static std::once_flag no_shader_cache;
+  std::call_once(no_shader_cache, [] { ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 0); });
   const int attribs[] = {OSMESA_FORMAT,
                          OSMESA_RGBA,
                          OSMESA_DEPTH_BITS,

@@ -5,6 +5,7 @@
 #include <condition_variable>
 #include <exception>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "wirewave/render.h"
@@ -27,6 +28,7 @@ int frame_workers() { return static_cast<int>(std::clamp(std::thread::hardware_c
 void render_frames(int width, int height, std::size_t count, int workers,
                    const std::function<DrawList(std::size_t)>& build,
                    const std::function<void(std::size_t, const std::vector<std::uint8_t>&)>& consume) {
+  if (count == 0) return;
   const auto n = static_cast<std::size_t>(
       std::clamp<std::size_t>(static_cast<std::size_t>(std::max(1, workers)), 1, std::max<std::size_t>(1, count)));
   std::vector<Slot> slots(n);
@@ -51,10 +53,21 @@ void render_frames(int width, int height, std::size_t count, int workers,
         s.cv.notify_all();
       }
     } catch (...) {
-      std::lock_guard<std::mutex> lock(s.m);
-      s.error = std::current_exception();
-      s.full = true;
-      s.cv.notify_all();
+      // the error first, then the stop, then every slot woken: the other workers stop after the
+      // frame in hand, and the caller, whichever slot it waits on, finds the error
+      {
+        std::lock_guard<std::mutex> lock(s.m);
+        s.error = std::current_exception();
+        s.full = true;
+      }
+      {
+        std::lock_guard<std::mutex> g(stop_m);
+        stop = true;
+      }
+      for (auto& other : slots) {
+        std::lock_guard<std::mutex> lock(other.m);
+        other.cv.notify_all();
+      }
     }
   };
   std::vector<std::thread> threads;
@@ -81,13 +94,25 @@ void render_frames(int width, int height, std::size_t count, int workers,
   std::vector<std::uint8_t> frame;
   for (std::size_t k = 0; k < count; ++k) {
     Slot& s = slots[k % n];
+    bool got = false;
     {
       std::unique_lock<std::mutex> lock(s.m);
-      s.cv.wait(lock, [&] { return s.full; });
+      s.cv.wait(lock, [&] { return s.full || stopped(); });
       if (s.error) std::rethrow_exception(s.error);
-      frame.swap(s.pixels);
-      s.full = false;
-      s.cv.notify_all();
+      if (s.full) {
+        frame.swap(s.pixels);
+        s.full = false;
+        got = true;
+        s.cv.notify_all();
+      }
+    }
+    if (!got) {
+      // another worker failed (its error was recorded before the stop)
+      for (auto& other : slots) {
+        std::lock_guard<std::mutex> lock(other.m);
+        if (other.error) std::rethrow_exception(other.error);
+      }
+      throw std::logic_error("render_frames: a renderer stopped without an error");
     }
     consume(k, frame);
   }

@@ -586,8 +586,14 @@ bool Loader::convert(const KeySpec& k, const std::string& key, const toml::node&
       auto i = node.as_integer();
       const auto* f = node.as_floating_point();
       if (!i && f && std::isfinite(f->get())) {
-        shown << f->get();
-        problem(loc, key, shown.str() + " is not an integer" + allowed);
+        // a whole number with a point is a float in TOML: say how to write it
+        const double x = f->get();
+        shown << x;
+        problem(loc, key,
+                x == std::floor(x) && std::abs(x) < 1e15
+                    ? shown.str() + ".0 is a float in TOML; an integer is written without the point (" + shown.str() +
+                          ")" + allowed
+                    : shown.str() + " is not an integer" + allowed);
         return false;
       }
       if (!i) {

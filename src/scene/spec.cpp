@@ -621,14 +621,15 @@ std::string closest_choice(const KeySpec& k, const std::string& value) {
   if (value.size() > 2 * longest_key()) return std::string();
   std::string best;
   std::size_t best_d = static_cast<std::size_t>(-1);
+  // at most a third of the shorter of the two edited (at least one edit), so "x" suggests nothing
   for (const auto& c : k.choices) {
     const std::size_t d = edit_distance(value, c);
-    if (d < best_d) {
+    if (d <= std::max<std::size_t>(1, std::min(value.size(), c.size()) / 3) && d < best_d) {
       best_d = d;
       best = c;
     }
   }
-  return best_d <= std::max<std::size_t>(2, value.size() / 3) ? best : std::string();
+  return best;
 }
 
 std::string describe_allowed(const KeySpec& k) {

@@ -93,7 +93,7 @@ std::string closest_key(const std::string& normalized_key);
 std::string closest_section(const std::string& normalized_table);
 
 /// The allowed value of a String key closest to a wrong one ("stiched" -> "stitched"), or "" if
-/// none is close (at most a third of the value's length edited, and at least 2 allowed).
+/// none is close (at most a third of the shorter one's length edited, at least one edit allowed).
 std::string closest_choice(const KeySpec& k, const std::string& value);
 
 /// Human-readable range of a key, e.g. "> 0 N", "one of stiffness", "2 to 10 values".

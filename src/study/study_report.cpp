@@ -97,7 +97,8 @@ std::string key_label(const std::string& key) {
   if (!k || k->unit.empty()) return key;
   std::string leaf = key.substr(key.rfind('.') + 1);
   // the unit suffix of the name ("_kmh", "_N_m", "_kg_m", ...) is said by the unit instead
-  for (const char* suffix : {"_kg_m", "_N_m", "_Nm2", "_m_s", "_kmh", "_hz", "_Hz", "_kg", "_N", "_m", "_s"}) {
+  for (const char* suffix :
+       {"_kg_m", "_N_m", "_Ns_m", "_Nm2", "_m_s", "_1_s", "_kmh", "_hz", "_Hz", "_px", "_kg", "_N", "_m", "_s"}) {
     const std::string sfx(suffix);
     if (leaf.size() > sfx.size() && leaf.compare(leaf.size() - sfx.size(), sfx.size(), sfx) == 0) {
       leaf.resize(leaf.size() - sfx.size());

@@ -82,12 +82,18 @@ TEST_CASE("new user: a misspelt value gets did-you-mean and no follow-on errors 
   // a value far from every choice gets no suggestion
   auto far = wwtest::run_cli("check '" + kScene + "' --set catenary.kind=zzzzzzzzzz");
   CHECK(far.err.find("did you mean") == std::string::npos);
+  auto short_value = wwtest::run_cli("check '" + kScene + "' --set run.model=x");
+  CHECK(short_value.err.find("did you mean") == std::string::npos);
 }
 
 TEST_CASE("new user: a fractional integer is refused with what it is") {
   auto r = wwtest::run_cli("check '" + kScene + "' --set render.fps=12.5");
   CHECK(r.code == 2);
   CHECK(r.err.find("render.fps: 12.5 is not an integer") != std::string::npos);
+  auto whole = wwtest::run_cli("check '" + kScene + "' --set render.fps=30.0");
+  CHECK(whole.code == 2);
+  CHECK(whole.err.find("render.fps: 30.0 is a float in TOML; an integer is written without the point (30)") !=
+        std::string::npos);
 }
 
 TEST_CASE("new user: check -q prints nothing; check prints what applies to the scene's model") {
@@ -156,9 +162,29 @@ TEST_CASE("new user: report --from DIR without a scene reports the folder's own 
   CHECK(html.find("simulate SCENE --frames") != std::string::npos);
   CHECK(!fs::exists(dir + "/rep/animation.mp4"));
   // the default folder is named after the simulate folder
-  auto d = wwtest::run_cli("report --from sim -q --no-animation", dir);
+  // (a trailing slash, as tab completion writes it, names the folder all the same)
+  auto d = wwtest::run_cli("report --from sim/ -q --no-animation", dir);
   CHECK(d.code == 0);
   CHECK(fs::exists(dir + "/reports/sim/index.html"));
+  // the folder's scene.toml is the scene, exact: a name with quotes and a speed of many digits
+  // come back as they were
+  const std::string odd = dir + "/odd";
+  REQUIRE(wwtest::run_cli("simulate '" + kScene +
+                          "' --set run.model=stiffness --set 'name=\"a \\\"quoted\\\" name\"' --set "
+                          "run.speed_kmh=233.3333333 -q -o '" +
+                          odd + "'")
+              .code == 0);
+  auto o = wwtest::run_cli("report --from '" + odd + "' -q --no-animation -o '" + dir + "/odd-rep'");
+  INFO(o.err);
+  CHECK(o.code == 0);
+  CHECK(wirewave::load_scene(odd + "/scene.toml", {}).run.speed_kmh == 233.3333333);
+  CHECK(wwtest::read_file(dir + "/odd-rep/index.html").find("a &quot;quoted&quot; name") != std::string::npos);
+  // a folder without its scene.toml (an older one, or not a simulate folder) is refused, exit 2
+  fs::remove(odd + "/scene.toml");
+  auto old = wwtest::run_cli("report --from '" + odd + "' -q -o '" + dir + "/old-rep'");
+  CHECK(old.code == 2);
+  CHECK(old.err.find("the folder has no scene.toml") != std::string::npos);
+  CHECK(!fs::exists(dir + "/old-rep"));
 }
 
 TEST_CASE("new user: plot --from DIR draws a simulate folder without running it") {

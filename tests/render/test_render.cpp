@@ -2,8 +2,10 @@
 // synthetic states, the head where the model puts it, slack droppers in their colour, a coloured
 // HUD, determinism). Goldens are rewritten only by WIREWAVE_REGEN_GOLDEN=1.
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <thread>
 
 #include "../helpers.h"
 #include "../image.h"
@@ -318,6 +320,17 @@ TEST_CASE("render: frames drawn by several renderers at once are the bytes of on
                         },
                         [](std::size_t, const std::vector<std::uint8_t>&) {}),
                     "frame 3 cannot be built");
+  // the failing worker is not the one the caller waits on: worker 1 is slow on frame 1 and stops
+  // when it sees worker 2's error, without handing frame 1 over; the caller must still find it
+  CHECK_THROWS_WITH(render_frames(
+                        320, 180, 6, 3,
+                        [&](std::size_t k) -> DrawList {
+                          if (k == 2) throw std::runtime_error("frame 2 cannot be built");
+                          if (k == 1) std::this_thread::sleep_for(std::chrono::milliseconds(300));
+                          return build(k);
+                        },
+                        [](std::size_t, const std::vector<std::uint8_t>&) {}),
+                    "frame 2 cannot be built");
   std::size_t taken = 0;
   CHECK_THROWS_WITH(render_frames(320, 180, 6, 2, build,
                                   [&](std::size_t k, const std::vector<std::uint8_t>&) {

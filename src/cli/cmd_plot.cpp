@@ -45,9 +45,7 @@ void register_plot(CLI::App& app, std::function<int()>& run) {
   sub->add_option("-o,--output", args->out_dir,
                   "output folder: new, empty or an earlier wirewave output (replaced as a whole when it succeeds)")
       ->required();
-  sub->add_option("--from", args->from_dir,
-                  "plot this `simulate` output folder instead of running: without SCENE, the folder's own scene "
-                  "(run.toml); with SCENE, it must come from that scene and the same --set values");
+  add_from_option(sub, args->from_dir, "plot");
   sub->callback([&run, args] { run = [args] { return guarded([&] { return plot(*args); }); }; });
 }
 

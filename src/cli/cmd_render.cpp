@@ -198,9 +198,7 @@ void register_render(CLI::App& app, std::function<int()>& run) {
   args->width_opt = sub->add_option("--width", args->width, "frame width in pixels (sets render.width_px, even)");
   args->height_opt = sub->add_option("--height", args->height, "frame height in pixels (sets render.height_px, even)");
   sub->add_option("--format", args->format, "png (numbered frames, default), mp4 (H.264 via ffmpeg) or gif (preview)");
-  sub->add_option("--from", args->from_dir,
-                  "draw a `simulate --frames` folder instead of running: without SCENE, the folder's own scene "
-                  "(run.toml); with SCENE, it must come from that scene");
+  add_from_option(sub, args->from_dir, "draw (it needs simulate --frames)");
   sub->callback([&run, args] { run = [args] { return guarded([&] { return render(*args); }); }; });
 }
 

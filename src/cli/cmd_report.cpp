@@ -54,10 +54,9 @@ std::vector<ComparedModel> compare_models(const SceneArgs& args, const Completed
 }
 
 int report(const ReportArgs& args) {
-  // the folder (default reports/<scene file name>, or reports/<folder name> for --from alone),
-  // refused before the run, not after it
-  // the scene: the one given, with --from alone the folder's own (its run.toml holds every --set
-  // it was made with), else the bundled default
+  // the scene: the one given, with --from alone the folder's own (its scene.toml, every --set it
+  // was made with included), else the bundled default; the folder (default reports/<scene file
+  // name>, or reports/<folder name> for --from alone), refused before the run, not after it
   const SceneArgs scene_args = with_folder_scene(args, args.from_dir);
   const std::string scene_file = scene_path_of(scene_args);
   std::string dir = args.out_dir;
@@ -115,9 +114,7 @@ void register_report(CLI::App& app, std::function<int()>& run) {
       app.add_subcommand("report", "run a scene and write its HTML report (default: the bundled default scene)");
   add_scene_args(sub, *args, false);
   sub->add_option("-o,--output", args->out_dir, "report folder (default reports/<scene file name>)");
-  sub->add_option("--from", args->from_dir,
-                  "reuse this `simulate` output folder instead of running: without SCENE, the folder's own scene "
-                  "(run.toml); with SCENE, it must come from that scene and the same --set values");
+  add_from_option(sub, args->from_dir, "reuse");
   sub->add_flag("--no-animation", args->no_animation,
                 "leave out the animation (video, GIF, key frames); with --from it needs a folder from simulate "
                 "--frames");

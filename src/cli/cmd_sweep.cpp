@@ -143,18 +143,6 @@ int sweep(const SweepArgs& a) {
   st.sets.insert(st.sets.end(), a.sets.begin(), a.sets.end());
   if (a.one_at_a_time) st.design = StudyDesign::OneAtATime;
   for (const auto& v : a.vary) add_vary(st, v, max_cases);
-  // a scene swept from the command line: titled by the scene's name and what varies
-  if (!is_study_file(a.input) && !st.parameters.empty()) {
-    std::string keys;
-    for (const auto& p : st.parameters) keys += (keys.empty() ? "" : ", ") + p.key;
-    try {
-      std::vector<Override> ov;
-      for (const auto& s : st.sets) ov.push_back(parse_override(s));
-      st.name = load_scene(st.scene_path, ov).name + ": " + keys;
-    } catch (const SceneError&) {
-      // check_study below locates what is wrong with the scene
-    }
-  }
   if (st.parameters.empty())
     throw scene_error(a.vary.empty() ? SourceLoc{a.input, 1, 1} : SourceLoc{"--vary", 0, 0}, "vary",
                       "nothing to vary (the file has no [[vary]] table: give [[vary]] tables or --vary "

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "wirewave/data_dir.h"
 #include "wirewave/error.h"
@@ -79,6 +80,12 @@ std::string scene_path_of(const SceneArgs& args) {
   return args.scene.empty() ? default_scene_path() : args.scene;
 }
 
+void add_from_option(CLI::App* app, std::string& from_dir, const std::string& what) {
+  app->add_option("--from", from_dir,
+                  what + " this `simulate` output folder instead of running: without SCENE, the folder's own scene (" +
+                      kFolderSceneFile + "); with SCENE, it must come from that scene and the same --set values");
+}
+
 SceneArgs with_folder_scene(const SceneArgs& args, const std::string& from_dir) {
   SceneArgs s = args;
   if (s.scene.empty() && !from_dir.empty()) s.folder_scene = from_dir;
@@ -104,12 +111,11 @@ CompletedRun run_scene(const SceneArgs& args, const std::string& label, bool fra
   CompletedRun r{std::move(scene), std::move(model), {}, {}};
   tell_before_run(args, r.model);
   const std::vector<long> steps = kept_field_steps(r.model, frames);
-  if (shared_bar) {
-    shared_bar->phase(label);
-    r.rec = simulate(
-        r.model, [&](double f) { (*shared_bar)(f); }, steps);
-  } else {
-    Progress bar(args.quiet, label);  // ends its line before anything else is printed
+  {
+    // the shared bar as this phase, or a bar of its own (ended before anything else is printed)
+    std::optional<Progress> own;
+    Progress& bar = shared_bar ? *shared_bar : own.emplace(args.quiet, label);
+    if (shared_bar) bar.phase(label);
     r.rec = simulate(
         r.model, [&](double f) { bar(f); }, steps);
   }

@@ -24,6 +24,10 @@ struct SceneArgs {
   std::string folder_scene;
 };
 
+/// --from SIMDIR on report, plot and render: `what` the command does with the folder instead of
+/// running ("reuse", "plot", "draw").
+void add_from_option(CLI::App* app, std::string& from_dir, const std::string& what);
+
 /// `args` with the scene of a `--from DIR` folder when no SCENE is given (report, plot, render).
 SceneArgs with_folder_scene(const SceneArgs& args, const std::string& from_dir);
 

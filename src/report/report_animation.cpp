@@ -1,6 +1,6 @@
-// The animation a configuration report embeds: the follow view of the whole run, as an MP4 (and,
-// when asked, a GIF for players without video), with a poster and three key frames an engineer
-// looks for.
+// The animation a configuration report embeds: the follow view over the stretch the figures draw,
+// as an MP4 (and, when asked, a GIF for players without video), with a poster and three key
+// frames an engineer looks for.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

@@ -588,10 +588,12 @@ bool Loader::convert(const KeySpec& k, const std::string& key, const toml::node&
       if (!i && f && std::isfinite(f->get())) {
         // a whole number with a point is a float in TOML: say how to write it
         const double x = f->get();
+        char whole[32];
+        std::snprintf(whole, sizeof whole, "%.0f", x);
         shown << x;
         problem(loc, key,
                 x == std::floor(x) && std::abs(x) < 1e15
-                    ? shown.str() + ".0 is a float in TOML; an integer is written without the point (" + shown.str() +
+                    ? std::string(whole) + ".0 is a float in TOML; an integer is written without the point (" + whole +
                           ")" + allowed
                     : shown.str() + " is not an integer" + allowed);
         return false;
@@ -733,14 +735,17 @@ bool Loader::gate_applies(const KeySpec& k, int index) const {
   return std::find(k.gate_values.begin(), k.gate_values.end(), value) != k.gate_values.end();
 }
 
+// the key gating k as the scene writes it: with the pantograph's index for a per-pantograph gate
+std::string gate_key_of(const KeySpec& k, int index) {
+  if (index >= 0 && k.gate_key.compare(0, 12, "pantograph[]") == 0)
+    return "pantograph[" + std::to_string(index) + "]" + k.gate_key.substr(12);
+  return k.gate_key;
+}
+
 // whether the key gating k had its value refused: then whether k applies is unknown, and a
 // "not used" or "missing" about k would only repeat that one problem
 bool Loader::gate_refused(const KeySpec& k, int index) const {
-  if (k.gate_key.empty()) return false;
-  std::string gate = k.gate_key;
-  if (index >= 0 && gate.compare(0, 12, "pantograph[]") == 0)
-    gate = "pantograph[" + std::to_string(index) + "]" + gate.substr(12);
-  return refused_.count(gate) > 0;
+  return !k.gate_key.empty() && refused_.count(gate_key_of(k, index)) > 0;
 }
 
 // defaults for absent keys, "missing" for required ones, "not used" for gated-off ones
@@ -750,8 +755,7 @@ void Loader::fill_missing() {
     if (!gate_applies(*g.spec, g.index)) {
       std::string values;
       for (const auto& v : g.spec->gate_values) values += (values.empty() ? "" : ", ") + v;
-      std::string gate = g.spec->gate_key;
-      if (g.index >= 0) gate = "pantograph[" + std::to_string(g.index) + "]" + gate.substr(12);
+      const std::string gate = gate_key_of(*g.spec, g.index);
       problem(desc_.locations[g.key], g.key,
               "not used when " + gate + " is not " + values + " (remove it, or change " + gate + ")");
     }

@@ -302,6 +302,12 @@ void check_study(Study& st) {
       }
     throw SceneError(problems);
   }
+  // a scene swept from the command line (no study file): titled by the scene's name and what varies
+  if (st.source_path == st.scene_path && !st.parameters.empty()) {
+    std::string keys;
+    for (const auto& p : st.parameters) keys += (keys.empty() ? "" : ", ") + p.key;
+    st.name = base.name + ": " + keys;
+  }
   st.pantographs = static_cast<int>(base.pantographs.size());
   st.largest_case_cost_s = estimate_run_cost(base).cpu_s;
   std::vector<SceneProblem> problems;

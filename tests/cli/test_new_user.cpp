@@ -129,12 +129,11 @@ TEST_CASE("new user: an fe time step coarser than the converged one is warned ab
 }
 
 namespace {
-// a quick simulate folder of the shipped scene (stiffness, two spans), with or without frames
-std::string simulate_folder(const std::string& dir, const std::string& extra) {
+// a quick simulate folder of the shipped scene (stiffness, no frames kept)
+std::string simulate_folder(const std::string& dir) {
   const std::string out = dir + "/sim";
   auto r = wwtest::run_cli("simulate '" + kScene +
-                           "' --set run.model=stiffness --set pantograph[0].static_force_N=110 -q -o '" + out + "' " +
-                           extra);
+                           "' --set run.model=stiffness --set pantograph[0].static_force_N=110 -q -o '" + out + "'");
   REQUIRE(r.code == 0);
   return out;
 }
@@ -142,7 +141,7 @@ std::string simulate_folder(const std::string& dir, const std::string& extra) {
 
 TEST_CASE("new user: report --from DIR without a scene reports the folder's own scene") {
   const std::string dir = wwtest::temp_dir("report-from-own");
-  const std::string sim = simulate_folder(dir, "");
+  const std::string sim = simulate_folder(dir);
   auto r = wwtest::run_cli("report --from '" + sim + "' -q -o '" + dir + "/rep'");
   INFO(r.err);
   REQUIRE(r.code == 0);
@@ -189,7 +188,7 @@ TEST_CASE("new user: report --from DIR without a scene reports the folder's own 
 
 TEST_CASE("new user: plot --from DIR draws a simulate folder without running it") {
   const std::string dir = wwtest::temp_dir("plot-from");
-  const std::string sim = simulate_folder(dir, "");
+  const std::string sim = simulate_folder(dir);
   auto r = wwtest::run_cli("plot --from '" + sim + "' -o '" + dir + "/fig'");
   INFO(r.err);
   REQUIRE(r.code == 0);

@@ -166,6 +166,29 @@ void render_frames(int width, int height, std::size_t count, int workers,
                    const std::function<DrawList(std::size_t)>& build,
                    const std::function<void(std::size_t, const std::vector<std::uint8_t>&)>& consume);
 
+/// Renderers of one frame size, each in its own thread and GL context, kept for as many
+/// render() calls as needed. They start (context, shaders and a first frame that has llvmpipe
+/// compile its code: about a quarter of a second) as soon as the pool is made, so a pool made
+/// before a simulation is ready when its frames are. render_frames is one pool used once.
+class RendererPool {
+ public:
+  RendererPool(int width_px, int height_px, int workers = frame_workers());
+  ~RendererPool();
+  RendererPool(const RendererPool&) = delete;
+  RendererPool& operator=(const RendererPool&) = delete;
+  int width_px() const;
+  int height_px() const;
+  /// render_frames with this pool's renderers (one render() at a time; an error from making a
+  /// renderer is thrown by every call).
+  void render(std::size_t count, const std::function<DrawList(std::size_t)>& build,
+              const std::function<void(std::size_t, const std::vector<std::uint8_t>&)>& consume);
+
+ private:
+  struct Impl;
+  static void end_workers(Impl& p);
+  std::unique_ptr<Impl> impl_;
+};
+
 /// Pipe BGRA frames into ffmpeg (H.264 MP4). Throws RunError if ffmpeg is missing or fails.
 class VideoWriter {
  public:

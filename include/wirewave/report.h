@@ -11,6 +11,8 @@
 
 namespace wirewave {
 
+class RendererPool;  // render.h
+
 /// Text made safe for HTML (& < > " ').
 std::string html_escape(const std::string& text);
 
@@ -68,6 +70,9 @@ struct ReportAnimationOptions {
   /// encoding and more bytes than the video, and every current browser plays the MP4.
   bool gif = false;
   ReportProgress progress;  ///< "frames" and "encoding"
+  /// Renderers of report_video_size made before the run (their start-up then overlaps the
+  /// simulation); without them, or of another size, the animation makes its own.
+  RendererPool* renderers = nullptr;
 };
 
 /// The animation of a report, written into `dir`: every frame of the run at the scene's fps

@@ -75,8 +75,17 @@ int report(const ReportArgs& args) {
   check_output_dir(dir, inputs);
   // one progress bar over every phase: simulation, figures, frames, encoding
   Progress bar(args.quiet, "report");
-  const CompletedRun run = args.from_dir.empty() ? run_scene(scene_args, "simulation", !args.no_animation, &bar)
-                                                 : reuse_run(scene_args, args.from_dir);
+  // the animation's renderers start while the scene is simulated (their start-up is ~10 % of the
+  // report's time on the default scene, docs/report.md)
+  std::optional<RendererPool> renderers;
+  const auto start_renderers = [&](const Model& m) {
+    if (args.no_animation) return;
+    const auto size = report_video_size(m.scene());
+    renderers.emplace(size[0], size[1]);
+  };
+  const CompletedRun run = args.from_dir.empty()
+                               ? run_scene(scene_args, "simulation", !args.no_animation, &bar, start_renderers)
+                               : reuse_run(scene_args, args.from_dir);
   const auto compared = args.compare_models ? compare_models(scene_args, run, bar) : std::vector<ComparedModel>{};
   // the animation; from a simulate folder without frames (no simulate --frames), the report
   // says that it was left out and how to get it
@@ -87,7 +96,7 @@ int report(const ReportArgs& args) {
   };
   if (!args.no_animation && has_frame_fields(run.model, run.rec, run.scene.render.fps)) {
     animation = [&](const std::string& d) {
-      return write_report_animation(d, run.model, run.rec, {args.gif, progress});
+      return write_report_animation(d, run.model, run.rec, {args.gif, progress, renderers ? &*renderers : nullptr});
     };
   } else if (!args.no_animation) {
     animation = [&](const std::string&) {

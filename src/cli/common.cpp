@@ -105,12 +105,14 @@ SceneDesc load(const SceneArgs& args) {
   return load_scene(path, overrides);
 }
 
-CompletedRun run_scene(const SceneArgs& args, const std::string& label, bool frames, Progress* shared_bar) {
+CompletedRun run_scene(const SceneArgs& args, const std::string& label, bool frames, Progress* shared_bar,
+                       const std::function<void(const Model&)>& before_run) {
   SceneDesc scene = load(args);
   Model model = build_model(scene, budget_of(args));
   CompletedRun r{std::move(scene), std::move(model), {}, {}};
   tell_before_run(args, r.model);
   const std::vector<long> steps = kept_field_steps(r.model, frames);
+  if (before_run) before_run(r.model);
   {
     // the shared bar as this phase, or a bar of its own (ended before anything else is printed)
     std::optional<Progress> own;

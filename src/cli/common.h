@@ -57,9 +57,10 @@ struct CompletedRun {
 
 /// Load, build and simulate a scene with a progress bar labelled `label` (ended before return),
 /// keeping the wire field at the report's instants, and around every frame at the scene's fps
-/// when `frames` is set.
+/// when `frames` is set. `before_run` is called with the built model just before the simulation
+/// starts (a refused scene never reaches it).
 CompletedRun run_scene(const SceneArgs& args, const std::string& label, bool frames = false,
-                       class Progress* shared_bar = nullptr);
+                       class Progress* shared_bar = nullptr, const std::function<void(const Model&)>& before_run = {});
 
 /// The same from a simulate folder made from this scene (throws SceneError if it does not match).
 /// (With `shared_bar`, run_scene shows its progress on that bar, as the phase `label`.)

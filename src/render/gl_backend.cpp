@@ -14,6 +14,8 @@
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
+#include <string>
+#include <thread>
 
 #include "wirewave/error.h"
 #include "wirewave/render.h"
@@ -176,10 +178,17 @@ FrameRenderer::FrameRenderer(int width, int height) : impl_(std::make_unique<Imp
   Impl& r = *impl_;
   r.w = width;
   r.h = height;
-  // Mesa would write a cache under $HOME; set once, before any renderer's thread is inside Mesa
-  // (renderers are made on several threads at once by render_frames)
-  static std::once_flag no_shader_cache;
-  std::call_once(no_shader_cache, [] { ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 0); });
+  // set once, before any renderer's thread is inside Mesa (renderers are made on several threads
+  // at once by RendererPool), and never over the user's own value: no shader cache (Mesa would
+  // write it under $HOME); llvmpipe's rasterizer threads per context as the cores per renderer
+  // (its default, one per core in every context, has frame_workers() renderers on 2 cores run 4
+  // rasterizer threads: the report's animation takes 5-10 % longer, docs/report.md)
+  static std::once_flag mesa_settings;
+  std::call_once(mesa_settings, [] {
+    ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    ::setenv("LP_NUM_THREADS", std::to_string(std::max(1u, cores / static_cast<unsigned>(frame_workers()))).c_str(), 0);
+  });
   const int attribs[] = {OSMESA_FORMAT,
                          OSMESA_RGBA,
                          OSMESA_DEPTH_BITS,
@@ -267,9 +276,19 @@ const std::vector<std::uint8_t>& FrameRenderer::render(const DrawList& list) {
     float x, y, z;
     std::uint8_t c[4];
   };
-  std::vector<Packed> v(list.triangles.size());
+  // a list whose every triangle lies at one depth (the side views' layers) is drawn back to front
+  // without a depth buffer, which gives the same samples as the depth test (LEQUAL: of the
+  // nearest, the last drawn) and saves clearing and testing it: a tenth of the frame's time
+  const auto& t = list.triangles;
+  bool layered = t.size() % 3 == 0;
+  for (std::size_t i = 0; layered && i < t.size(); i += 3) layered = t[i].z == t[i + 1].z && t[i].z == t[i + 2].z;
+  std::vector<std::size_t> order(t.size() / 3);
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  if (layered)
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return t[3 * a].z > t[3 * b].z; });
+  std::vector<Packed> v(3 * order.size());
   for (std::size_t i = 0; i < v.size(); ++i) {
-    const DrawVertex& d = list.triangles[i];
+    const DrawVertex& d = t[3 * order[i / 3] + i % 3];
     v[i] = {d.x,
             d.y,
             d.z,
@@ -281,9 +300,14 @@ const std::vector<std::uint8_t>& FrameRenderer::render(const DrawList& list) {
   const std::uint32_t bg = frame_colour::kBackground;
   glClearColor(((bg >> 16) & 255) / 255.0f, ((bg >> 8) & 255) / 255.0f, (bg & 255) / 255.0f, 1.0f);
   glClearDepth(1.0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);
+  if (layered) {
+    glClear(GL_COLOR_BUFFER_BIT);
+    glDisable(GL_DEPTH_TEST);
+  } else {
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+  }
   glUseProgram(r.program);
   glUniform2f(r.size_uniform, static_cast<float>(r.w), static_cast<float>(r.h));
   glBindVertexArray(r.vao);

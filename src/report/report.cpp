@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <future>
 #include <sstream>
 
 #include "../scene/spec.h"
@@ -333,15 +334,30 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
     << " s (real-time factor " << num(m.duration_s() / std::max(rec.wall_time_s, 1e-9), 3) << ")</td></tr>"
     << "<tr><th>date</th><td>" << date << "</td></tr><tr><th>scene file</th><td>" << html_escape(s.source_path)
     << "</td></tr></table></section>\n</body></html>\n";
-  // every figure drawn in memory, so the plots' time is apart from the writing
-  std::vector<std::pair<std::string, std::string>> files;  // name, bytes
+  // every figure drawn in memory (PNG and SVG), so the plots' time is apart from the writing; with
+  // an animation on a thread of its own while the frames are drawn (a tenth of a second less on
+  // the default scene), else here, with the progress bar
+  using Files = std::vector<std::pair<std::string, std::string>>;  // name, bytes
   const double figure_count = static_cast<double>(figures.size() + comparison.size());
-  for (const auto* group : {&figures, &comparison})
-    for (const auto& f : *group) {
-      files.emplace_back(f.name + ".png", figure_png(f.figure));
-      files.emplace_back(f.name + ".svg", figure_svg(f.figure));
-      if (progress) progress("figures", 0.5 * static_cast<double>(files.size()) / figure_count);
-    }
+  double drawing_s = 0.0;
+  auto draw_figures = [&](bool show_progress) {
+    const auto d0 = std::chrono::steady_clock::now();
+    Files files;
+    for (const auto* group : {&figures, &comparison})
+      for (const auto& f : *group) {
+        files.emplace_back(f.name + ".png", figure_png(f.figure));
+        files.emplace_back(f.name + ".svg", figure_svg(f.figure));
+        if (progress && show_progress) progress("figures", 0.5 * static_cast<double>(files.size()) / figure_count);
+      }
+    drawing_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - d0).count();
+    return files;
+  };
+  std::future<Files> drawn;
+  Files files;
+  if (animation)
+    drawn = std::async(std::launch::async, draw_figures, false);
+  else
+    files = draw_figures(true);
   const auto t1 = std::chrono::steady_clock::now();
 
   // the folder: page, figures, data
@@ -353,6 +369,7 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
           const auto a0 = std::chrono::steady_clock::now();
           anim = animation_html(animation(d));
           timing.animation_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - a0).count();
+          files = drawn.get();
         }
         write_text_file(d + "/index.html", page_head + anim + o.str());
         for (const auto& [name, bytes] : files) write_text_file(d + "/" + name, bytes);
@@ -360,7 +377,7 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
       },
       inputs);
   const auto t2 = std::chrono::steady_clock::now();
-  timing.plots_s = std::chrono::duration<double>(t1 - t0).count();
+  timing.plots_s = std::chrono::duration<double>(t1 - t0).count() + (animation ? drawing_s : 0.0);
   timing.writing_s = std::chrono::duration<double>(t2 - t1).count() - timing.animation_s;
   return timing;
 }

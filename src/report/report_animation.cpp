@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "wirewave/interrupt.h"
 #include "wirewave/plots.h"
@@ -114,9 +115,13 @@ ReportAnimation write_report_animation(const std::string& dir, const Model& m, c
   for (std::size_t k = 0; k < frames.size(); ++k)
     if ((video && in_range(k)) || std::any_of(keys.begin(), keys.end(), [&](const auto& kv) { return kv.first == k; }))
       drawn.push_back(k);
-  render_frames(
-      o.width_px, o.height_px, drawn.size(), frame_workers(),
-      [&](std::size_t i) { return build_draw_list(line, frames[drawn[i]], o); },
+  std::optional<RendererPool> own_renderers;
+  RendererPool& renderers =
+      options.renderers && options.renderers->width_px() == o.width_px && options.renderers->height_px() == o.height_px
+          ? *options.renderers
+          : own_renderers.emplace(o.width_px, o.height_px);
+  renderers.render(
+      drawn.size(), [&](std::size_t i) { return build_draw_list(line, frames[drawn[i]], o); },
       [&](std::size_t i, const std::vector<std::uint8_t>& px) {
         const std::size_t k = drawn[i];
         if (video && in_range(k)) video->add(px);

@@ -140,6 +140,24 @@ TEST_CASE("render: golden frames of a synthetic state, one per view", "[golden]"
   }
 }
 
+TEST_CASE("render: a side view drawn back to front without a depth buffer is the frame the depth test draws") {
+  // the side views' triangles each lie at one depth, so the back-end sorts them instead of testing
+  // depth; a zero-area triangle whose corners differ in depth makes the same list take the depth
+  // buffer's path, and the frames must be the same bytes
+  const Synthetic s = synthetic();
+  FrameRenderer r(320, 180);
+  for (View v : {View::Follow, View::Overview}) {
+    INFO(view_name(v));
+    DrawList layered = build_draw_list(s.line, s.state, options(v));
+    DrawList with_depth = layered;
+    with_depth.triangles.push_back({10, 10, 0.1f, 0});
+    with_depth.triangles.push_back({10, 10, 0.2f, 0});
+    with_depth.triangles.push_back({10, 10, 0.3f, 0});
+    const std::vector<std::uint8_t> a = r.render(layered);
+    CHECK(r.render(with_depth) == a);
+  }
+}
+
 TEST_CASE("render: real frames: not blank, head within 2 px, slack colour, coloured HUD, deterministic") {
   const int W = 640, H = 360;
   FrameRenderer r(W, H);
@@ -331,6 +349,26 @@ TEST_CASE("render: frames drawn by several renderers at once are the bytes of on
                         },
                         [](std::size_t, const std::vector<std::uint8_t>&) {}),
                     "frame 2 cannot be built");
+  // a pool kept over several jobs (the report makes it before the run): the same bytes each time,
+  // fewer frames than renderers, and a job after a failed one
+  RendererPool pool(320, 180, 3);
+  for (std::size_t count : {states.size(), std::size_t{2}}) {
+    std::vector<std::vector<std::uint8_t>> again;
+    pool.render(count, build, [&](std::size_t, const std::vector<std::uint8_t>& px) { again.push_back(px); });
+    REQUIRE(again.size() == count);
+    for (std::size_t k = 0; k < count; ++k) CHECK(again[k] == one[k]);
+  }
+  CHECK_THROWS_WITH(pool.render(
+                        6,
+                        [&](std::size_t k) -> DrawList {
+                          if (k == 4) throw std::runtime_error("frame 4 cannot be built");
+                          return build(k);
+                        },
+                        [](std::size_t, const std::vector<std::uint8_t>&) {}),
+                    "frame 4 cannot be built");
+  std::vector<std::vector<std::uint8_t>> after;
+  pool.render(states.size(), build, [&](std::size_t, const std::vector<std::uint8_t>& px) { after.push_back(px); });
+  CHECK(after == one);
   std::size_t taken = 0;
   CHECK_THROWS_WITH(render_frames(320, 180, 6, 2, build,
                                   [&](std::size_t k, const std::vector<std::uint8_t>&) {

@@ -71,7 +71,7 @@ struct ReportAnimationOptions {
   bool gif = false;
   ReportProgress progress;  ///< "frames" and "encoding"
   /// Renderers of report_video_size made before the run (their start-up then overlaps the
-  /// simulation); without them, or of another size, the animation makes its own.
+  /// simulation); without them the animation makes its own (another size is a logic_error).
   RendererPool* renderers = nullptr;
 };
 

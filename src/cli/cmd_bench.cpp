@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 
@@ -39,8 +40,10 @@ int bench_render(const BenchArgs& args) {
   const LineGeometry line = line_geometry(m, rec.field_x_m);
   RenderOptions o = render_options(scene, View::Follow);
   FrameRenderer renderer(o.width_px, o.height_px);
-  std::printf("renderer                 %s, %d x %d, 4x MSAA\n", renderer.gl_description().c_str(), o.width_px,
-              o.height_px);
+  // (llvmpipe's rasterizer threads per context: set by set_mesa_environment unless given)
+  const char* lp_threads = std::getenv("LP_NUM_THREADS");
+  std::printf("renderer                 %s, %d x %d, 4x MSAA, LP_NUM_THREADS=%s\n", renderer.gl_description().c_str(),
+              o.width_px, o.height_px, lp_threads ? lp_threads : "(Mesa's default)");
   const std::string tmp = "/tmp/wirewave-bench-" + std::to_string(::getpid());
   std::filesystem::create_directories(tmp);
   const std::size_t n = std::min<std::size_t>(frames.size(), 90);

@@ -96,7 +96,10 @@ int report(const ReportArgs& args) {
   };
   if (!args.no_animation && has_frame_fields(run.model, run.rec, run.scene.render.fps)) {
     animation = [&](const std::string& d) {
-      return write_report_animation(d, run.model, run.rec, {args.gif, progress, renderers ? &*renderers : nullptr});
+      ReportAnimation a =
+          write_report_animation(d, run.model, run.rec, {args.gif, progress, renderers ? &*renderers : nullptr});
+      renderers.reset();  // their GL contexts are not needed for the rest of the report
+      return a;
     };
   } else if (!args.no_animation) {
     animation = [&](const std::string&) {

@@ -17,6 +17,7 @@
 #include <string>
 #include <thread>
 
+#include "mesa_environment.h"
 #include "wirewave/error.h"
 #include "wirewave/render.h"
 
@@ -38,6 +39,10 @@ in vec4 v_colour;
 out vec4 colour;
 void main() { colour = v_colour; }
 )";
+
+// a depth as the 24-bit depth buffer holds it: depths one step apart are equal to the depth test,
+// so the back-to-front order must treat them as equal too (their drawing order decides)
+long depth_bits(float z) { return std::lround(static_cast<double>(std::clamp(z, 0.0f, 1.0f)) * 16777215.0); }
 
 GLuint compile(GLenum type, const char* source) {
   const GLuint s = glCreateShader(type);
@@ -164,6 +169,15 @@ void draw_hud(cairo_t* cr, const Hud& h, int width, int height) {
 }
 }  // namespace
 
+void set_mesa_environment() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    ::setenv("LP_NUM_THREADS", std::to_string(std::max(1u, cores / static_cast<unsigned>(frame_workers()))).c_str(), 0);
+  });
+}
+
 struct FrameRenderer::Impl {
   int w = 0, h = 0;
   OSMesaContext ctx = nullptr;
@@ -178,17 +192,7 @@ FrameRenderer::FrameRenderer(int width, int height) : impl_(std::make_unique<Imp
   Impl& r = *impl_;
   r.w = width;
   r.h = height;
-  // set once, before any renderer's thread is inside Mesa (renderers are made on several threads
-  // at once by RendererPool), and never over the user's own value: no shader cache (Mesa would
-  // write it under $HOME); llvmpipe's rasterizer threads per context as the cores per renderer
-  // (its default, one per core in every context, has frame_workers() renderers on 2 cores run 4
-  // rasterizer threads: the report's animation takes 5-10 % longer, docs/report.md)
-  static std::once_flag mesa_settings;
-  std::call_once(mesa_settings, [] {
-    ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
-    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-    ::setenv("LP_NUM_THREADS", std::to_string(std::max(1u, cores / static_cast<unsigned>(frame_workers()))).c_str(), 0);
-  });
+  set_mesa_environment();
   const int attribs[] = {OSMESA_FORMAT,
                          OSMESA_RGBA,
                          OSMESA_DEPTH_BITS,
@@ -285,7 +289,8 @@ const std::vector<std::uint8_t>& FrameRenderer::render(const DrawList& list) {
   std::vector<std::size_t> order(t.size() / 3);
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   if (layered)
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return t[3 * a].z > t[3 * b].z; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return depth_bits(t[3 * a].z) > depth_bits(t[3 * b].z); });
   std::vector<Packed> v(3 * order.size());
   for (std::size_t i = 0; i < v.size(); ++i) {
     const DrawVertex& d = t[3 * order[i / 3] + i % 3];

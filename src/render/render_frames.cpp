@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "mesa_environment.h"
 #include "wirewave/render.h"
 
 namespace wirewave {
@@ -23,8 +24,10 @@ struct Slot {
   std::exception_ptr error;
 };
 
-// a frame with one triangle and an empty HUD: drawing it has llvmpipe compile the code every
-// frame uses (the same shader, depth test, multisampling and resolve)
+// a frame of one triangle and an empty HUD: drawing it has llvmpipe compile the code the side
+// views' frames use (the shader, multisampling and resolve, no depth buffer); the 3-D view's
+// depth test is compiled at its first frame (a second warm-up frame would slow the simulation it
+// runs beside, for a view the report does not draw)
 DrawList warm_up_frame(int width, int height) {
   DrawList d;
   d.width = width;
@@ -69,11 +72,11 @@ struct RendererPool::Impl {
       if (shutdown) return;
       seen = job;
       std::exception_ptr error = start_error;
+      std::vector<std::uint8_t> drawn;  // the frame, copied out of the renderer outside the lock
       for (std::size_t k = w; !error && k < count && !stop; k += n) {
         lock.unlock();
-        const std::vector<std::uint8_t>* px = nullptr;
         try {
-          px = &renderer->render((*build)(k));
+          drawn = renderer->render((*build)(k));
         } catch (...) {
           error = std::current_exception();
         }
@@ -81,7 +84,7 @@ struct RendererPool::Impl {
         if (error) break;
         cv.wait(lock, [&] { return !slots[w].full || stop; });
         if (stop) break;
-        slots[w].pixels = *px;
+        slots[w].pixels.swap(drawn);
         slots[w].full = true;
         cv.notify_all();
       }
@@ -101,6 +104,7 @@ RendererPool::RendererPool(int width_px, int height_px, int workers) : impl_(std
   Impl& p = *impl_;
   p.width = width_px;
   p.height = height_px;
+  set_mesa_environment();  // here, before the threads: setenv is not safe beside other threads
   p.slots.resize(static_cast<std::size_t>(std::max(1, workers)));
   try {
     for (std::size_t w = 0; w < p.slots.size(); ++w) p.threads.emplace_back([&p, w] { p.work(w); });

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 
 #include "wirewave/interrupt.h"
 #include "wirewave/plots.h"
@@ -115,11 +116,11 @@ ReportAnimation write_report_animation(const std::string& dir, const Model& m, c
   for (std::size_t k = 0; k < frames.size(); ++k)
     if ((video && in_range(k)) || std::any_of(keys.begin(), keys.end(), [&](const auto& kv) { return kv.first == k; }))
       drawn.push_back(k);
+  if (options.renderers &&
+      (options.renderers->width_px() != o.width_px || options.renderers->height_px() != o.height_px))
+    throw std::logic_error("the report's renderers are not of report_video_size");
   std::optional<RendererPool> own_renderers;
-  RendererPool& renderers =
-      options.renderers && options.renderers->width_px() == o.width_px && options.renderers->height_px() == o.height_px
-          ? *options.renderers
-          : own_renderers.emplace(o.width_px, o.height_px);
+  RendererPool& renderers = options.renderers ? *options.renderers : own_renderers.emplace(o.width_px, o.height_px);
   renderers.render(
       drawn.size(), [&](std::size_t i) { return build_draw_list(line, frames[drawn[i]], o); },
       [&](std::size_t i, const std::vector<std::uint8_t>& px) {

@@ -2,6 +2,7 @@
 #include "spec.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <sstream>
 
@@ -669,20 +670,35 @@ std::string describe_allowed(const KeySpec& k) {
   return o.str();
 }
 
+namespace {
+// a float as the shortest TOML text that reads back to the same double, with a '.' or an exponent
+// so that TOML reads a float: fixed notation from 1e-4 to 1e16 (5.8, 6.0, 500000.0, 0.0005),
+// an exponent outside (1e-07)
+std::string float_text(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[400];
+  const double a = std::fabs(x);
+  const bool fixed = a == 0 || (a >= 1e-4 && a < 1e16);
+  const auto r = fixed ? std::to_chars(buf, buf + sizeof buf, x, std::chars_format::fixed)
+                       : std::to_chars(buf, buf + sizeof buf, x);
+  std::string s(buf, r.ptr);
+  if (s.find_first_of(".e") == std::string::npos) s += ".0";
+  return s;
+}
+}  // namespace
+
 std::string value_text(const KeySpec& k, const Value& v) {
   switch (k.type) {
     case ValueType::String:
       return '"' + v.text + '"';
     case ValueType::Int:
-      return number_text(v.number);
-    case ValueType::Float: {
-      std::string s = number_text(v.number);
-      if (s.find_first_of(".e") == std::string::npos) s += ".0";
-      return s;
-    }
+      return std::to_string(static_cast<long long>(v.number));
+    case ValueType::Float:
+      return float_text(v.number);
     case ValueType::FloatArray: {
       std::string s = "[";
-      for (std::size_t i = 0; i < v.array.size(); ++i) s += (i ? ", " : "") + number_text(v.array[i]);
+      for (std::size_t i = 0; i < v.array.size(); ++i) s += (i ? ", " : "") + float_text(v.array[i]);
       return s + "]";
     }
   }

@@ -99,7 +99,9 @@ std::string closest_choice(const KeySpec& k, const std::string& value);
 /// Human-readable range of a key, e.g. "> 0 N", "one of stiffness", "2 to 10 values".
 std::string describe_allowed(const KeySpec& k);
 
-/// A value as TOML text, for defaults in the reference.
+/// A value as TOML text, the one way a value is printed (the reference's defaults, run.toml, the
+/// report's scene table, a study's values): exact (it reads back to the same value), as short as
+/// that allows, floats with a '.' or an exponent (6.0, not 6).
 std::string value_text(const KeySpec& k, const Value& v);
 
 }  // namespace wirewave::spec

@@ -319,15 +319,19 @@ void check_study(Study& st) {
     }
     const auto it = base.value_text.find(p.key);
     p.base_value = it == base.value_text.end() ? "" : it->second;
-    // each value alone on the base: its own problems (unknown key, type, range) stop the study
+    // each value alone on the base: its own problems (unknown key, type, range) stop the study;
+    // a value that loads is written from then on as the scene writes it (value_text: exact, one
+    // way for every row, so [5.0, 6, 5.8] and the base's [7.12, 6.0, 5.8] print alike)
     std::set<std::string> reported;
-    for (const auto& v : p.values) {
+    for (auto& v : p.values) {
       check_interrupt();  // up to one scene load per value: a long check stops on SIGINT/SIGTERM too
       auto sets = st.sets;
       sets.push_back(p.key + "=" + v);
       try {
-        st.largest_case_cost_s =
-            std::max(st.largest_case_cost_s, estimate_run_cost(load_scene(st.scene_path, overrides_of(sets))).cpu_s);
+        const SceneDesc one = load_scene(st.scene_path, overrides_of(sets));
+        st.largest_case_cost_s = std::max(st.largest_case_cost_s, estimate_run_cost(one).cpu_s);
+        const auto text = one.value_text.find(p.key);
+        if (text != one.value_text.end()) v = text->second;
       } catch (const SceneError& e) {
         for (const auto& q : e.problems())
           if (!q.consistency && reported.insert(q.message).second)

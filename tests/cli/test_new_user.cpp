@@ -205,10 +205,10 @@ TEST_CASE("new user: --vary takes START:STOP:COUNT or START:STOP:+STEP, and swee
   const std::string dir = wwtest::temp_dir("vary-forms");
   auto count = wwtest::run_cli("sweep '" + kScene + "' --vary run.speed_kmh=200:300:5 --check -o '" + dir + "/a'");
   REQUIRE(count.code == 0);
-  CHECK(count.out.find("  run.speed_kmh: 200, 225, 250, 275, 300 (5 values)") != std::string::npos);
+  CHECK(count.out.find("  run.speed_kmh: 200.0, 225.0, 250.0, 275.0, 300.0 (5 values)") != std::string::npos);
   auto step = wwtest::run_cli("sweep '" + kScene + "' --vary run.speed_kmh=200:300:+25 --check -o '" + dir + "/b'");
   REQUIRE(step.code == 0);
-  CHECK(step.out.find("  run.speed_kmh: 200, 225, 250, 275, 300 (5 values)") != std::string::npos);
+  CHECK(step.out.find("  run.speed_kmh: 200.0, 225.0, 250.0, 275.0, 300.0 (5 values)") != std::string::npos);
   // a step that does not divide the range is refused, not cut short
   auto uneven = wwtest::run_cli("sweep '" + kScene + "' --vary run.speed_kmh=200:300:+30 --check -o '" + dir + "/c'");
   CHECK(uneven.code == 2);

@@ -104,6 +104,38 @@ TEST_CASE("sweep: one job, two jobs and three merged shards give byte-identical 
   CHECK(m.err.find("got 2 of 3 shares") != std::string::npos);
 }
 
+TEST_CASE("sweep: one at a time runs the base once, and every varied value is written one way") {
+  // values typed three ways (6, 6.0, 15.) and the base scene's own: results.csv, study.toml and the
+  // printed plan all write them as the scene does (value_text: floats with a point, exact)
+  const std::string dir = wwtest::temp_dir("sweep_one_way");
+  const std::string study = dir + "/oat.study.toml";
+  std::ofstream(study) << "schema_version = 1\nscene = " << en_scene() << "\nset = ['run.model=\"stiffness\"']\n"
+                       << "design = \"one_at_a_time\"\n"
+                       << "\n[[vary]]\nkey = \"pantograph[0].static_force_N\"\nvalues = [100, 140.0]\n"
+                       << "\n[[vary]]\nkey = \"pantograph[0].masses_kg\"\nvalues = [[6, 15.0], [8.50, 1.5e1]]\n";
+  auto r = run_cli("sweep '" + study + "' --no-case-reports -o '" + dir + "/out' --quiet");
+  REQUIRE(r.code == 0);
+  std::vector<std::string> header;
+  const auto rows = wirewave::read_results_csv(dir + "/out/results.csv", &header);
+  REQUIRE(rows.size() == 5);  // the base once, then 2 + 2 values
+  const auto column = [&](const std::string& name) {
+    const auto c = static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+    REQUIRE(c < header.size());
+    std::vector<std::string> out;
+    for (const auto& row : rows) out.push_back(row.cells[c]);
+    return out;
+  };
+  CHECK(column("pantograph[0].static_force_N") ==
+        std::vector<std::string>{"120.0", "100.0", "140.0", "120.0", "120.0"});
+  CHECK(column("pantograph[0].masses_kg") ==
+        std::vector<std::string>{"[7.2, 15.0]", "[7.2, 15.0]", "[7.2, 15.0]", "[6.0, 15.0]", "[8.5, 15.0]"});
+  const std::string toml = wwtest::read_file(dir + "/out/study.toml");
+  CHECK(toml.find("values = [\"[6.0, 15.0]\", \"[8.5, 15.0]\"]") != std::string::npos);
+  // the base case's statistics are those of its scene, and no other case repeats them
+  const auto sd = column("p0_std_force_N");
+  for (std::size_t k = 1; k < sd.size(); ++k) CHECK(sd[k] != sd[0]);
+}
+
 TEST_CASE("sweep: a wrong varied key or value stops the study before anything runs, located like scene errors") {
   const std::string dir = wwtest::temp_dir("sweep_bad");
   const std::string study = dir + "/bad.study.toml";
@@ -301,7 +333,7 @@ TEST_CASE("sweep-merge: a study.toml edited or from another version is refused, 
       {"vary values of the wrong type",
        "s1/study.toml",
        [](std::string t) {
-         return replace_once(t, "values = [\"100\", \"120\", \"140\"]", "values = [100, 120, 140]");
+         return replace_once(t, "values = [\"100.0\", \"120.0\", \"140.0\"]", "values = [100, 120, 140]");
        },
        {"s1/study.toml:19:11: error: vary[0].values: an element that is not a string"}},
       {"a pantograph count that does not match the results",
@@ -413,9 +445,9 @@ TEST_CASE("sweep-merge: a results.csv edited or from another version is refused 
       {"a varied value that is not its case's",
        "s1/results.csv",
        [&](std::string t) {
-         return line(t, 1, [](std::string l) { return replace_once(l, "0,ok,,100,", "0,ok,,110,"); });
+         return line(t, 1, [](std::string l) { return replace_once(l, "0,ok,,100.0,", "0,ok,,110.0,"); });
        },
-       {"s1/results.csv:2:7: error: pantograph[0].static_force_N: '110' in case 0, whose value is '100'"}},
+       {"s1/results.csv:2:7: error: pantograph[0].static_force_N: '110.0' in case 0, whose value is '100.0'"}},
       {"a statistic that is no number",
        "s1/results.csv",
        [&](std::string t) {

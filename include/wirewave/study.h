@@ -1,7 +1,8 @@
 #pragma once
 // Parameter studies: a base scene, the scene keys to vary and their values, expanded into a
-// fixed list of cases (a full grid, or one parameter at a time around the base), run on
-// several processes or in shards, and collected into results.csv and a study report.
+// fixed list of cases (a full grid, one parameter at a time around the base, several keys
+// together value by value, or an explicit list of cases), run on several processes or in shards,
+// and collected into results.csv and a study report.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -11,9 +12,12 @@
 
 namespace wirewave {
 
-/// A study's design: every combination of the values, or one parameter at a time around the base.
-enum class StudyDesign { Grid, OneAtATime };
-/// "grid" | "one_at_a_time".
+/// A study's design: every combination of the values (Grid); one parameter at a time around the
+/// base (OneAtATime); every key's k-th value together in case k (Zip: the keys have as many values
+/// each); or the cases listed one by one, each a set of overrides (Cases: a pantograph swapped as
+/// several keys at once).
+enum class StudyDesign { Grid, OneAtATime, Zip, Cases };
+/// "grid" | "one_at_a_time" | "zip" | "cases".
 const char* name_of(StudyDesign design);
 /// The design a name gives, or false.
 bool design_from_name(const std::string& name, StudyDesign& out);
@@ -36,8 +40,15 @@ struct Study {
                                    ///< base case and of each varied value alone [s]
   std::vector<std::string> sets;   ///< overrides of the base scene, KEY=VALUE
   StudyDesign design = StudyDesign::Grid;
+  /// Every key varied, with its values. For Cases, made from the cases' overrides: each key they
+  /// set, in the order first set, with the values given to it in the order first given.
   std::vector<StudyParameter> parameters;
   int pantographs = 1;  ///< of the base scene (check_study fills it)
+  /// Cases only, one entry per case: its name, which value of each parameter it takes (-1: the
+  /// base's), and where the study file gives it.
+  std::vector<std::string> case_names;
+  std::vector<std::vector<int>> case_levels;
+  std::vector<SourceLoc> case_locs;
 };
 
 /// One case of a study: which value of each parameter (-1: the base value) and its overrides.
@@ -74,19 +85,25 @@ Study study_of_scene(const std::string& scene_path, const std::vector<std::strin
 void add_vary(Study& study, const std::string& arg, std::int64_t max_cases = kDefaultMaxCases);
 
 /// The number of cases of a study, counted with overflow checks (grid: the product of the value
-/// counts; one at a time: 1 + their sum). More than `max_cases` is a SceneError that gives the
-/// count and how to lift the limit.
+/// counts; one at a time: 1 + their sum; zip: the value count every key must share; cases: the
+/// cases listed). More than `max_cases`, or zipped keys of different value counts, is a SceneError
+/// that says so (the count and how to lift the limit; the key whose count differs).
 std::int64_t count_cases(const Study& study, std::int64_t max_cases);
 
 /// Check every parameter against the scene's keys before anything runs: an unknown key, a value
-/// of the wrong type or out of range is a SceneError located where the parameter was given.
-/// Fills each parameter's base_value. Values that are valid but inconsistent with the rest of
-/// a case (a speed above the wave speed) are left for the case to fail. Throws Interrupted on
-/// SIGINT/SIGTERM (it loads the scene once per value).
+/// of the wrong type or out of range is a SceneError located where the parameter was given. A
+/// grid or one-at-a-time study loads each value alone on the base; zip and cases load each case
+/// whole (its keys belong together: a pantograph's arrays of one length). Fills each parameter's
+/// base_value and writes each value that loads as the scene writes it (value_text). In a grid or
+/// one at a time, values that are valid but inconsistent with the rest of a case (a speed above
+/// the wave speed) are left for the case to fail; zip and cases refuse them, as each case was
+/// written as it is. Throws Interrupted on SIGINT/SIGTERM (it loads the scene once per value or
+/// case).
 void check_study(Study& study);
 
 /// The cases in their fixed order: grid with the first parameter varying slowest; one at a
-/// time: the base case, then each parameter's values in turn. Count them first (count_cases).
+/// time: the base case, then each parameter's values in turn; zip: value by value; cases: as
+/// listed. Count them first (count_cases).
 std::vector<StudyCase> expand_cases(const Study& study);
 
 /// Case `index` of the fixed order alone (0 <= index < the case count), as expand_cases makes it.

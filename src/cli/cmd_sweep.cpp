@@ -30,7 +30,8 @@ struct SweepArgs {
   std::string input, out_dir, shard, jobs, max_cases, case_timeout;
   bool has_shard = false, has_jobs = false, has_max_cases = false, has_case_timeout = false;  // given, even empty
   std::vector<std::string> vary, sets;
-  bool one_at_a_time = false, no_case_reports = false, quiet = false, check = false, fail_on_verdict = false;
+  bool one_at_a_time = false, zip = false, no_case_reports = false, quiet = false, check = false,
+       fail_on_verdict = false;
 };
 
 // the most worker processes -j takes: more than any machine's cores, fewer than a fork bomb
@@ -142,6 +143,11 @@ int sweep(const SweepArgs& a) {
   if (!a.check) check_output_dir(a.out_dir, inputs);  // refused before the cases run, not after them
   st.sets.insert(st.sets.end(), a.sets.begin(), a.sets.end());
   if (a.one_at_a_time) st.design = StudyDesign::OneAtATime;
+  if (a.zip) st.design = StudyDesign::Zip;
+  if (st.design == StudyDesign::Cases && !a.vary.empty())
+    throw scene_error({"--vary", 0, 0}, "vary",
+                      "a study of design cases lists its cases as [[case]] tables; --vary cannot add to them (give "
+                      "another [[case]])");
   for (const auto& v : a.vary) add_vary(st, v, max_cases);
   if (st.parameters.empty())
     throw scene_error(a.vary.empty() ? SourceLoc{a.input, 1, 1} : SourceLoc{"--vary", 0, 0}, "vary",
@@ -173,7 +179,9 @@ int sweep(const SweepArgs& a) {
       for (const auto& c : cases) {
         std::string sets;
         for (const auto& s : c.sets) sets += " --set '" + s + "'";
-        std::printf("case %d:%s\n", c.index, sets.c_str());
+        const std::string name =
+            st.design == StudyDesign::Cases ? " (" + st.case_names[static_cast<std::size_t>(c.index)] + ")" : "";
+        std::printf("case %d%s:%s\n", c.index, name.c_str(), sets.c_str());
       }
     return 0;
   }
@@ -262,7 +270,11 @@ void register_sweep(CLI::App& app, std::function<int()>& run) {
                   "KEY=START:STOP:COUNT (COUNT values), KEY=START:STOP:+STEP (in steps of STEP) or KEY=[v1, v2, ...]: "
                   "one more varied scene key; the values are printed before the cases run");
   sub->add_option("--set", args->sets, "KEY=VALUE override of the base scene (TOML value)");
-  sub->add_flag("--one-at-a-time", args->one_at_a_time, "vary one parameter at a time around the base (default: grid)");
+  auto* oat = sub->add_flag("--one-at-a-time", args->one_at_a_time,
+                            "vary one parameter at a time around the base (default: grid)");
+  sub->add_flag("--zip", args->zip,
+                "vary the keys together, value by value: case k takes every key's k-th value (each key as many values)")
+      ->excludes(oat);
   sub->add_option("-o,--output", args->out_dir,
                   "output folder (results.csv, study.toml, index.html, cases/); required unless --check");
   sub->add_flag("--check", args->check,

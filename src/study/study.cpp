@@ -120,6 +120,14 @@ std::vector<std::string> range_values(const std::string& spec, const SourceLoc& 
 
 // the case count without overflow: false when it does not fit in 64 bits
 bool case_count(const Study& st, std::uint64_t* out) {
+  if (st.design == StudyDesign::Cases) {
+    *out = st.case_levels.size();
+    return true;
+  }
+  if (st.design == StudyDesign::Zip) {  // (count_cases refuses keys of different counts first)
+    *out = st.parameters.empty() ? 1 : st.parameters[0].values.size();
+    return true;
+  }
   std::uint64_t n = 1;  // grid: the empty product; one at a time: the base case
   for (const auto& p : st.parameters) {
     const std::uint64_t k = p.values.size();
@@ -148,7 +156,7 @@ bool is_study_file(const std::string& path) {
     fail({path, 0, 0}, "(file)", "cannot open the study or scene file (give a readable TOML file)");
   // bounded: a hostile file is refused before toml++ recurses into it
   const toml::table t = parse_toml_file(path, "study or scene");
-  return t.contains("vary") || t.contains("scene");
+  return t.contains("vary") || t.contains("case") || t.contains("scene");
 }
 
 Study load_study(const std::string& path, std::int64_t max_cases) {
@@ -160,11 +168,13 @@ Study load_study(const std::string& path, std::int64_t max_cases) {
     // a key the file lacks is located at its first line
     problems.push_back({n ? loc_of(path, n->source()) : SourceLoc{path, 1, 1}, key, what});
   };
-  const std::set<std::string> known = {"schema_version", "name", "description", "scene", "design", "set", "vary"};
+  const std::set<std::string> known = {"schema_version", "name", "description", "scene",
+                                       "design",         "set",  "vary",        "case"};
   for (auto&& [k, node] : t)
     if (!known.count(std::string(k.str())))
       problem(&node, std::string(k.str()),
-              "unknown study key (allowed: schema_version, name, description, scene, design, set, [[vary]])");
+              "unknown study key (allowed: schema_version, name, description, scene, design, set, [[vary]], "
+              "[[case]])");
   if (auto v = t["schema_version"].value<int64_t>(); v && *v != 1)
     problem(t.get("schema_version"), "schema_version", "must be 1");
   st.name = t["name"].value_or(std::string());
@@ -181,7 +191,7 @@ Study load_study(const std::string& path, std::int64_t max_cases) {
   }
   const std::string design = t["design"].value_or(std::string("grid"));
   if (!design_from_name(design, st.design))
-    problem(t.get("design"), "design", "\"" + design + "\" is not allowed (one of grid, one_at_a_time)");
+    problem(t.get("design"), "design", "\"" + design + "\" is not allowed (one of grid, one_at_a_time, zip, cases)");
   if (const toml::node* sets = t.get("set")) {
     const toml::array* a = sets->as_array();
     if (!a) problem(sets, "set", "must be an array of \"KEY=VALUE\" strings, as --set takes");
@@ -243,6 +253,74 @@ Study load_study(const std::string& path, std::int64_t max_cases) {
       }
       st.parameters.push_back(std::move(p));
     }
+  // design = "cases": [[case]] tables instead of [[vary]], each a name and its overrides
+  const toml::array* listed = t["case"].as_array();
+  if (st.design == StudyDesign::Cases && t.contains("vary"))
+    problem(t.get("vary"), "vary", "design cases lists its cases as [[case]] tables, not [[vary]]");
+  if (st.design != StudyDesign::Cases && t.contains("case"))
+    problem(t.get("case"), "case", "[[case]] tables need design = \"cases\"");
+  if (st.design == StudyDesign::Cases && t.contains("case") && (!listed || !listed->is_array_of_tables()))
+    problem(t.get("case"), "case", "must be tables, written [[case]] (one per case)");
+  if (st.design == StudyDesign::Cases && listed && listed->is_array_of_tables()) {
+    std::vector<std::vector<Override>> sets_of_cases;
+    for (std::size_t i = 0; i < listed->size(); ++i) {
+      const toml::table& c = *(*listed)[i].as_table();
+      const std::string where = "case[" + std::to_string(i) + "]";
+      for (auto&& [k, node] : c)
+        if (k != "name" && k != "set")
+          problem(&node, where + "." + std::string(k.str()), "unknown key (allowed: name, set)");
+      const toml::node* name = c.get("name");
+      if (name && !name->is_string()) problem(name, where + ".name", "must be a string");
+      st.case_names.push_back(name && name->is_string() ? *name->value<std::string>() : "case " + std::to_string(i));
+      st.case_locs.push_back(loc_of(path, c.source()));
+      std::vector<Override> sets;
+      const toml::node* set = c.get("set");
+      const toml::array* a = set ? set->as_array() : nullptr;
+      if (set && !a) problem(set, where + ".set", "must be an array of \"KEY=VALUE\" strings, as --set takes");
+      if (a)
+        for (const auto& el : *a) {
+          const auto text = el.value<std::string>();
+          const Override o = text ? parse_override(*text) : Override{};
+          if (!text || !o.error.empty()) {
+            problem(&el, where + ".set", text ? o.error : "every element must be a \"KEY=VALUE\" string");
+            continue;
+          }
+          if (std::any_of(sets.begin(), sets.end(), [&](const Override& x) { return x.key == o.key; })) {
+            problem(&el, where + ".set", o.key + " set twice in one case");
+            continue;
+          }
+          sets.push_back(o);
+        }
+      sets_of_cases.push_back(std::move(sets));
+    }
+    // the parameters: each key any case sets, with the values given to it, in the order first seen
+    for (std::size_t i = 0; i < sets_of_cases.size(); ++i)
+      for (const auto& o : sets_of_cases[i]) {
+        auto it = std::find_if(st.parameters.begin(), st.parameters.end(),
+                               [&](const StudyParameter& q) { return q.key == o.key; });
+        if (it == st.parameters.end()) {
+          StudyParameter q;
+          q.key = o.key;
+          q.loc = st.case_locs[i];
+          st.parameters.push_back(q);
+          it = st.parameters.end() - 1;
+        }
+        if (std::find(it->values.begin(), it->values.end(), o.value) == it->values.end()) it->values.push_back(o.value);
+      }
+    for (const auto& sets : sets_of_cases) {
+      std::vector<int> level(st.parameters.size(), -1);
+      for (const auto& o : sets)
+        for (std::size_t q = 0; q < st.parameters.size(); ++q)
+          if (st.parameters[q].key == o.key)
+            level[q] =
+                static_cast<int>(std::find(st.parameters[q].values.begin(), st.parameters[q].values.end(), o.value) -
+                                 st.parameters[q].values.begin());
+      st.case_levels.push_back(std::move(level));
+    }
+    if (st.case_levels.empty()) problem(t.get("case"), "case", "no [[case]] table (give one per case)");
+  }
+  if (st.design == StudyDesign::Cases && !t.contains("case"))
+    problem(nullptr, "case", "design cases needs [[case]] tables, each with the overrides of one case");
   if (!problems.empty()) throw SceneError(problems);
   return st;
 }
@@ -312,6 +390,7 @@ void check_study(Study& st) {
   st.largest_case_cost_s = estimate_run_cost(base).cpu_s;
   std::vector<SceneProblem> problems;
   std::set<std::string> seen;
+  const bool whole_cases = st.design == StudyDesign::Zip || st.design == StudyDesign::Cases;
   for (auto& p : st.parameters) {
     if (!seen.insert(p.key).second) {
       problems.push_back({p.loc, p.key, "varied twice (give each key once, with all its values)"});
@@ -319,6 +398,7 @@ void check_study(Study& st) {
     }
     const auto it = base.value_text.find(p.key);
     p.base_value = it == base.value_text.end() ? "" : it->second;
+    if (whole_cases) continue;
     // each value alone on the base: its own problems (unknown key, type, range) stop the study;
     // a value that loads is written from then on as the scene writes it (value_text: exact, one
     // way for every row, so [5.0, 6, 5.8] and the base's [7.12, 6.0, 5.8] print alike)
@@ -339,10 +419,52 @@ void check_study(Study& st) {
       }
     }
   }
+  // zip and cases: each case whole on the base (its keys belong together), its problems located
+  // at the key they are about (a case of a cases study: at its [[case]] table), each value that
+  // loads written as the scene writes it. The user wrote each case as it is, so values that do not
+  // fit together (a pantograph's arrays of different lengths) are refused here too, not left for
+  // the case to fail as in a grid, whose combinations nobody wrote one by one.
+  if (whole_cases && problems.empty()) {
+    const auto n = static_cast<int>(count_cases(st, kMaxCasesCeiling));
+    std::set<std::string> reported;
+    for (int i = 0; i < n; ++i) {
+      check_interrupt();
+      const StudyCase c = study_case(st, i);
+      const std::string which = st.design == StudyDesign::Cases
+                                    ? "case \"" + st.case_names[static_cast<std::size_t>(i)] + "\""
+                                    : "case " + std::to_string(i);
+      try {
+        const SceneDesc one = load_scene(st.scene_path, overrides_of(c.sets));
+        st.largest_case_cost_s = std::max(st.largest_case_cost_s, estimate_run_cost(one).cpu_s);
+        for (std::size_t q = 0; q < st.parameters.size(); ++q) {
+          const auto text = one.value_text.find(st.parameters[q].key);
+          if (c.level[q] >= 0 && text != one.value_text.end())
+            st.parameters[q].values[static_cast<std::size_t>(c.level[q])] = text->second;
+        }
+      } catch (const SceneError& e) {
+        for (const auto& q : e.problems()) {
+          if (!reported.insert(which + q.message).second) continue;
+          SourceLoc at =
+              st.design == StudyDesign::Cases ? st.case_locs[static_cast<std::size_t>(i)] : st.parameters[0].loc;
+          for (const auto& p : st.parameters)
+            if (st.design == StudyDesign::Zip && p.key == q.key) at = p.loc;
+          problems.push_back({at, q.key, which + ": " + q.message});
+        }
+      }
+    }
+  }
   if (!problems.empty()) throw SceneError(problems);
 }
 
 std::int64_t count_cases(const Study& st, std::int64_t max_cases) {
+  // zipped keys go value by value, so each has as many values as the first
+  if (st.design == StudyDesign::Zip)
+    for (const auto& p : st.parameters)
+      if (p.values.size() != st.parameters[0].values.size())
+        throw scene_error(p.loc, p.key,
+                          std::to_string(p.values.size()) + " values, but " + st.parameters[0].key + " has " +
+                              std::to_string(st.parameters[0].values.size()) +
+                              " (design zip varies the keys together, value by value: give each as many)");
   std::uint64_t n = 0;
   const bool fits = case_count(st, &n);
   if (fits && n <= static_cast<std::uint64_t>(max_cases)) return static_cast<std::int64_t>(n);
@@ -367,7 +489,11 @@ StudyCase study_case(const Study& st, int index) {
   StudyCase c;
   c.index = index;
   c.level.assign(np, -1);
-  if (st.design == StudyDesign::OneAtATime) {
+  if (st.design == StudyDesign::Cases) {
+    c.level = st.case_levels.at(static_cast<std::size_t>(index));
+  } else if (st.design == StudyDesign::Zip) {
+    c.level.assign(np, index);
+  } else if (st.design == StudyDesign::OneAtATime) {
     // the base case, then each parameter's values in turn
     std::size_t rest = static_cast<std::size_t>(index);
     for (std::size_t p = 0; p < np && rest > 0; ++p) {
@@ -417,6 +543,12 @@ std::string study_toml(const Study& st, int case_count, int shard, int shard_cou
   for (const auto& p : st.parameters) {
     o << "\n[[vary]]\nkey = " << json_string(p.key) << "\nbase = " << json_string(p.base_value) << "\nvalues = [";
     for (std::size_t i = 0; i < p.values.size(); ++i) o << (i ? ", " : "") << json_string(p.values[i]);
+    o << "]\n";
+  }
+  // a cases study's cases: each its name and which value of each [[vary]] it takes (-1: the base)
+  for (std::size_t c = 0; c < st.case_levels.size(); ++c) {
+    o << "\n[[case]]\nname = " << json_string(st.case_names[c]) << "\nlevels = [";
+    for (std::size_t q = 0; q < st.case_levels[c].size(); ++q) o << (q ? ", " : "") << st.case_levels[c][q];
     o << "]\n";
   }
   return o.str();
@@ -478,7 +610,7 @@ Study read_study_toml(const std::string& path, int* case_count_out, int* shard, 
   // the study
   r.only(t,
          {"schema_version", "name", "description", "source", "scene", "design", "pantographs", "set", "cases", "shard",
-          "vary"},
+          "vary", "case"},
          "");
   if (r.integer(t, "schema_version", "schema_version", 0, INT64_MAX) != 1)
     r.bad(t.get("schema_version"), "schema_version", "not 1, the schema this wirewave reads");
@@ -490,7 +622,7 @@ Study read_study_toml(const std::string& path, int* case_count_out, int* shard, 
   if (st.scene_path.empty()) r.bad(t.get("scene"), "scene", "empty");
   const std::string design = r.text(t, "design", "design");
   if (!design_from_name(design, st.design))
-    r.bad(t.get("design"), "design", "\"" + design + "\" is not a design (grid or one_at_a_time)");
+    r.bad(t.get("design"), "design", "\"" + design + "\" is not a design (grid, one_at_a_time, zip or cases)");
   st.pantographs = static_cast<int>(r.integer(t, "pantographs", "pantographs", 1, 1000));
   st.sets = r.texts(t, "set", "set", false);
   const std::int64_t cases = r.integer(t, "cases", "cases", 0, kMaxCasesCeiling);
@@ -523,8 +655,43 @@ Study read_study_toml(const std::string& path, int* case_count_out, int* shard, 
     p.loc = loc_of(path, v.source());
     st.parameters.push_back(std::move(p));
   }
+  // a cases study's cases: a name and a level per [[vary]], each -1 (the base) or one of its values
+  if (st.design == StudyDesign::Cases) {
+    const toml::node& listed = r.need(t, "case", "case");
+    const toml::array* cases_tables = listed.as_array();
+    if (!cases_tables || !cases_tables->is_array_of_tables())
+      r.bad(&listed, "case", "not [[case]] tables (one per case of design cases)");
+    for (std::size_t c = 0; c < cases_tables->size(); ++c) {
+      const toml::table& ct = *(*cases_tables)[c].as_table();
+      const std::string where = "case[" + std::to_string(c) + "].";
+      r.only(ct, {"name", "levels"}, where);
+      st.case_names.push_back(r.text(ct, "name", where + "name"));
+      st.case_locs.push_back(loc_of(path, ct.source()));
+      const toml::node& ln = r.need(ct, "levels", where + "levels");
+      const toml::array* a = ln.as_array();
+      if (!a || a->size() != st.parameters.size())
+        r.bad(&ln, where + "levels", "not an array of one whole number per [[vary]]");
+      std::vector<int> level;
+      for (std::size_t q = 0; q < a->size(); ++q) {
+        const auto v = (*a)[q].value_exact<std::int64_t>();
+        if (!v || *v < -1 || *v >= static_cast<std::int64_t>(st.parameters[q].values.size()))
+          r.bad(&(*a)[q], where + "levels",
+                "not -1 (the base) or the number of one of " + st.parameters[q].key + "'s values (0 to " +
+                    std::to_string(st.parameters[q].values.size() - 1) + ")");
+        level.push_back(static_cast<int>(*v));
+      }
+      st.case_levels.push_back(std::move(level));
+    }
+  } else if (t.contains("case")) {
+    r.bad(t.get("case"), "case", "[[case]] tables in a study of design " + std::string(name_of(st.design)));
+  }
   // the case count must be the one the values give
   std::uint64_t expected = 0;
+  if (st.design == StudyDesign::Zip)
+    for (std::size_t q = 0; q < st.parameters.size(); ++q)
+      if (st.parameters[q].values.size() != st.parameters[0].values.size())
+        r.bad(&t, "vary[" + std::to_string(q) + "].values",
+              "not as many values as vary[0] (design zip takes the keys' values together)");
   if (!case_count(st, &expected) || expected != static_cast<std::uint64_t>(cases))
     r.bad(t.get("cases"), "cases",
           std::to_string(cases) + ", but the [[vary]] values give " +
@@ -674,10 +841,22 @@ std::string case_folder(int index) {
   return buf;
 }
 
-const char* name_of(StudyDesign design) { return design == StudyDesign::Grid ? "grid" : "one_at_a_time"; }
+const char* name_of(StudyDesign design) {
+  switch (design) {
+    case StudyDesign::Grid:
+      return "grid";
+    case StudyDesign::OneAtATime:
+      return "one_at_a_time";
+    case StudyDesign::Zip:
+      return "zip";
+    case StudyDesign::Cases:
+      return "cases";
+  }
+  return "?";
+}
 
 bool design_from_name(const std::string& name, StudyDesign& out) {
-  for (StudyDesign d : {StudyDesign::Grid, StudyDesign::OneAtATime})
+  for (StudyDesign d : {StudyDesign::Grid, StudyDesign::OneAtATime, StudyDesign::Zip, StudyDesign::Cases})
     if (name == name_of(d)) {
       out = d;
       return true;

@@ -193,8 +193,17 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
   int failed = 0;
   for (const auto& r : rows) failed += r.ok ? 0 : 1;
 
+  // what a design lets the report show: a change per parameter needs the parameters varied apart
+  // (grid, one at a time); zipped keys move together, and listed cases set any keys at once
+  const bool apart = st.design == StudyDesign::Grid || st.design == StudyDesign::OneAtATime;
+  const bool listed = st.design == StudyDesign::Cases;
+  auto case_name = [&](int index) {
+    return listed && static_cast<std::size_t>(index) < st.case_names.size()
+               ? st.case_names[static_cast<std::size_t>(index)]
+               : "case " + std::to_string(index);
+  };
   // sensitivity: per pantograph, the change of sd and Fm over each parameter's range, largest first
-  for (int i = 0; i < st.pantographs && np > 0; ++i) {
+  for (int i = 0; i < st.pantographs && np > 0 && apart; ++i) {
     const std::string pre = "p" + std::to_string(i) + "_";
     for (const auto& [stat, what] : {std::pair<std::string, std::string>{"std_force_N", "standard deviation sd"},
                                      {"mean_force_N", "mean contact force Fm"}}) {
@@ -226,8 +235,25 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
       if (!f.spans.empty()) sensitivity.push_back({"sensitivity_p" + std::to_string(i) + "_" + stat, f});
     }
   }
-  // every metric against every parameter
-  for (std::size_t p = 0; p < np; ++p) {
+  // listed cases: each case's statistical range Fm - 3 sd .. Fm + 3 sd, in case order
+  for (int i = 0; i < st.pantographs && listed; ++i) {
+    const std::string pre = "p" + std::to_string(i) + "_";
+    Figure f;
+    f.title = "Fm - 3 sd to Fm + 3 sd of " + who_of(i) + ", case by case";
+    f.x.label = "contact force [N]";
+    for (const auto& r : rows) {
+      double fm = 0, sd = 0;
+      if (!r.ok || !number(cell(r, col.of(pre + "mean_force_N")), &fm) ||
+          !number(cell(r, col.of(pre + "std_force_N")), &sd))
+        continue;
+      f.spans.push_back(
+          {case_name(r.index) + " (Fm " + fmt(fm, 4) + " N, sd " + fmt(sd, 3) + " N)", fm - 3 * sd, fm + 3 * sd});
+    }
+    f.height_px = 110 + 46 * static_cast<int>(f.spans.size());
+    if (!f.spans.empty()) sensitivity.push_back({"cases_p" + std::to_string(i) + "_range", f});
+  }
+  // every metric against every parameter (not for listed cases: another key may change with it)
+  for (std::size_t p = 0; p < np && !listed; ++p) {
     const auto line = rows_of(st, p, rows);
     const ParameterAxis ax = axis_of(st.parameters[p]);
     const std::string key = st.parameters[p].key;
@@ -344,24 +370,42 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
   o << "<section id=\"study\"><h2>The study</h2><table><tr><th>base scene</th><td>" << html_escape(st.scene_path)
     << "</td></tr><tr><th>base overrides</th><td>";
   for (const auto& s : st.sets) o << "<span class=\"mark\">" << html_escape(s) << "</span> ";
-  o << "</td></tr><tr><th>design</th><td>"
-    << (st.design == StudyDesign::Grid ? "full grid (every combination)" : "one parameter at a time around the base")
-    << "</td></tr><tr><th>cases</th><td>" << rows.size() << " (" << failed << " failed)</td></tr></table>\n<table>"
+  const char* design_text = st.design == StudyDesign::Grid         ? "full grid (every combination)"
+                            : st.design == StudyDesign::OneAtATime ? "one parameter at a time around the base"
+                            : st.design == StudyDesign::Zip        ? "keys varied together, value by value (zip)"
+                                                                   : "cases listed one by one";
+  o << "</td></tr><tr><th>design</th><td>" << design_text << "</td></tr><tr><th>cases</th><td>" << rows.size() << " ("
+    << failed << " failed)</td></tr></table>\n<table>"
     << "<tr><th>parameter</th><th>base value</th><th>values</th></tr>\n";
   for (const auto& p : st.parameters) {
     o << "<tr><td class=\"mark\">" << html_escape(p.key) << "</td><td>" << html_escape(p.base_value) << "</td><td>";
     for (std::size_t j = 0; j < p.values.size(); ++j) o << (j ? ", " : "") << html_escape(p.values[j]);
     o << "</td></tr>\n";
   }
-  o << "</table></section>\n<section id=\"sensitivity\"><h2>Sensitivity ranking</h2><p>Each bar spans the "
-       "statistic's values over the parameter's range"
-    << (st.design == StudyDesign::Grid ? " (means over the other parameters)" : " (the others at their base values)")
-    << "; the dashed line is the " << (st.design == StudyDesign::Grid ? "mean of every case" : "base case")
-    << ". Largest change first.</p>\n";
+  o << "</table></section>\n";
+  if (apart) {
+    o << "<section id=\"sensitivity\"><h2>Sensitivity ranking</h2><p>Each bar spans the statistic's values over the "
+         "parameter's range"
+      << (st.design == StudyDesign::Grid ? " (means over the other parameters)" : " (the others at their base values)")
+      << "; the dashed line is the " << (st.design == StudyDesign::Grid ? "mean of every case" : "base case")
+      << ". Largest change first.</p>\n";
+  } else if (listed) {
+    o << "<section id=\"sensitivity\"><h2>The cases side by side</h2><p>Each bar spans Fm - 3 sd to Fm + 3 sd of "
+         "one case (the statistical minimum and maximum the criteria sets check, docs/criteria.md), in case order. A "
+         "case may change "
+         "several keys at once, so the study shows no change per key.</p>\n";
+  } else {
+    o << "<section id=\"sensitivity\"><h2>Sensitivity ranking</h2><p>The keys of a zip study change together, so "
+         "no change can be put down to one of them: no ranking. The figures below show the statistics against each "
+         "key's values; they are one line of cases seen along each key.</p>\n";
+  }
   for (const auto& f : sensitivity) o << figure_html(f);
-  o << "</section>\n<section id=\"against\"><h2>Every metric against every parameter</h2>\n";
-  for (const auto& f : against) o << figure_html(f);
   o << "</section>\n";
+  if (!listed) {
+    o << "<section id=\"against\"><h2>Every metric against every parameter</h2>\n";
+    for (const auto& f : against) o << figure_html(f);
+    o << "</section>\n";
+  }
   if (!verdict.empty()) {
     o << "<section id=\"verdict\"><h2>Mean contact force against speed</h2><p>Every case's Fm with the mean-force "
          "limits of the base scene's criteria set, each point marked with its case's verdict ("
@@ -372,7 +416,8 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
   // the cases
   o << "<section id=\"cases\"><h2>Cases</h2><p>Verdict: every check of each case's criteria set (analysis.criteria; "
        "the checks, limits and sources are in each case's report); a failing case names the checks it fails.</p>"
-       "<div class=\"wide\"><table id=\"cases-table\"><tr><th>case</th>";
+       "<div class=\"wide\"><table id=\"cases-table\"><tr><th>case</th>"
+    << (listed ? "<th>name</th>" : "");
   for (const auto& p : st.parameters) o << "<th class=\"mark\">" << html_escape(p.key) << "</th>";
   for (int i = 0; i < st.pantographs; ++i) {
     const std::string w = html_escape(who_of(i));
@@ -381,7 +426,8 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
   }
   o << "<th>report</th></tr>\n";
   for (const auto& r : rows) {
-    o << "<tr><td class=\"n\">" << r.index << "</td>";
+    o << "<tr><td class=\"n\">" << r.index << "</td>"
+      << (listed ? "<td>" + html_escape(case_name(r.index)) + "</td>" : "");
     for (std::size_t p = 0; p < np; ++p) o << "<td>" << html_escape(cell(r, static_cast<long>(3 + p))) << "</td>";
     if (!r.ok) {
       o << "<td colspan=\"" << 6 * st.pantographs << "\" class=\"bad\">failed: " << html_escape(r.message)

@@ -136,6 +136,95 @@ TEST_CASE("sweep: one at a time runs the base once, and every varied value is wr
   for (std::size_t k = 1; k < sd.size(); ++k) CHECK(sd[k] != sd[0]);
 }
 
+TEST_CASE("sweep: zip varies keys together value by value; unequal value counts are refused at the key") {
+  const std::string dir = wwtest::temp_dir("sweep_zip");
+  auto r = run_cli("sweep " + en_scene() +
+                   " --set 'run.model=\"stiffness\"' --zip --vary 'run.speed_kmh=[200, 250]' "
+                   "--vary 'pantograph[0].static_force_N=[100, 140]' --check");
+  REQUIRE(r.code == 0);
+  INFO(r.out);
+  CHECK(r.out.find(": 2 cases") != std::string::npos);
+  CHECK(r.out.find("case 0: --set 'run.model=\"stiffness\"' --set 'run.speed_kmh=200.0' --set "
+                   "'pantograph[0].static_force_N=100.0'") != std::string::npos);
+  CHECK(r.out.find("case 1: --set 'run.model=\"stiffness\"' --set 'run.speed_kmh=250.0' --set "
+                   "'pantograph[0].static_force_N=140.0'") != std::string::npos);
+  r = run_cli("sweep " + en_scene() +
+              " --zip --vary 'run.speed_kmh=[200, 250]' --vary 'pantograph[0].static_force_N=100:140:3' -o '" + dir +
+              "/out'");
+  CHECK(r.code == 2);
+  CHECK(r.err.find("--vary: error: pantograph[0].static_force_N: 3 values, but run.speed_kmh has 2 (design zip") !=
+        std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/out"));
+  r = run_cli("sweep " + en_scene() + " --zip --one-at-a-time --vary 'run.speed_kmh=[200]' --check");
+  CHECK(r.code != 0);  // one design at a time
+}
+
+TEST_CASE("sweep: design cases swaps a whole pantograph per case; shards merge; bad cases are located") {
+  const std::string dir = wwtest::temp_dir("sweep_cases");
+  const std::string study = dir + "/two.study.toml";
+  const std::string head = "schema_version = 1\nscene = " + en_scene() +
+                           "\nset = ['run.model=\"stiffness\"']\ndesign = \"cases\"\n"
+                           "\n[[case]]\nname = \"reference\"\nset = []\n";
+  // a three-mass pantograph: three keys of length three together (alone, each is refused)
+  std::ofstream(study) << head
+                       << "\n[[case]]\nname = \"three masses\"\nset = ['pantograph[0].masses_kg=[7.12, 6, 5.8]',"
+                       << " 'pantograph[0].stiffnesses_N_m=[9430, 14100, 0.1]',"
+                       << " 'pantograph[0].dampings_Ns_m=[0, 0, 70]']\n"
+                       << "\n[[case]]\nname = \"lighter\"\nset = ['pantograph[0].static_force_N=100']\n";
+  auto r = run_cli("sweep '" + study + "' -j 1 --no-case-reports -o '" + dir + "/one' --quiet");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  std::vector<std::string> header;
+  const auto rows = wirewave::read_results_csv(dir + "/one/results.csv", &header);
+  REQUIRE(rows.size() == 3);
+  for (const auto& row : rows) CHECK(row.ok);
+  // the columns: every key a case sets, the base value where a case keeps it
+  REQUIRE(header.size() > 6);
+  CHECK(header[3] == "pantograph[0].masses_kg");
+  CHECK(header[6] == "pantograph[0].static_force_N");
+  CHECK(rows[0].cells[3] == "[7.2, 15.0]");
+  CHECK(rows[1].cells[3] == "[7.12, 6.0, 5.8]");
+  CHECK(rows[1].cells[6] == "120.0");
+  CHECK(rows[2].cells[6] == "100.0");
+  CHECK(rows[2].cells[3] == "[7.2, 15.0]");
+  // the names in the report, beside each case's statistical range
+  const std::string html = wwtest::read_file(dir + "/one/index.html");
+  CHECK(html.find("three masses") != std::string::npos);
+  CHECK(fs::exists(dir + "/one/cases_p0_range.png"));
+  // three shares merged: the same results.csv, the cases read back from each study.toml
+  for (int k = 1; k <= 3; ++k)
+    REQUIRE(run_cli("sweep '" + study + "' --no-case-reports --shard " + std::to_string(k) + "/3 -o '" + dir + "/s" +
+                    std::to_string(k) + "' --quiet")
+                .code == 0);
+  r = run_cli("sweep-merge '" + dir + "/s1' '" + dir + "/s2' '" + dir + "/s3' -o '" + dir + "/merged' --quiet");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(wwtest::read_file(dir + "/one/results.csv") == wwtest::read_file(dir + "/merged/results.csv"));
+  // a case whose arrays do not fit together, an unknown key: located at their [[case]] table
+  const std::string bad = dir + "/bad.study.toml";
+  std::ofstream(bad) << head << "\n[[case]]\nname = \"half a swap\"\nset = ['pantograph[0].masses_kg=[7.12, 6, 5.8]']\n"
+                     << "\n[[case]]\nname = \"typo\"\nset = ['pantograph[0].static_forse_N=100']\n";
+  r = run_cli("sweep '" + bad + "' -o '" + dir + "/bad'");
+  CHECK(r.code == 2);
+  CHECK(r.err.find(bad + ":10:1: error:") != std::string::npos);
+  CHECK(r.err.find("case \"half a swap\": ") != std::string::npos);
+  CHECK(r.err.find(bad + ":14:1: error: pantograph[0].static_forse_N: case \"typo\": unknown key") !=
+        std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/bad"));
+  // the shipped cases study is valid: its three cases named
+  r = run_cli("sweep '" + std::string(WIREWAVE_SOURCE_DIR) + "/scenes/studies/pantograph_cases.study.toml' --check");
+  REQUIRE(r.code == 0);
+  CHECK(r.out.find("case 1 (DSA380 (three masses)):") != std::string::npos);
+  // [[case]] in a grid study, and --vary on a cases study
+  std::ofstream(bad) << "schema_version = 1\nscene = " << en_scene() << "\n\n[[case]]\nset = []\n";
+  r = run_cli("sweep '" + bad + "' --check");
+  CHECK(r.code == 2);
+  CHECK(r.err.find("[[case]] tables need design = \"cases\"") != std::string::npos);
+  r = run_cli("sweep '" + study + "' --vary 'run.speed_kmh=[200]' --check");
+  CHECK(r.code == 2);
+  CHECK(r.err.find("--vary cannot add to them") != std::string::npos);
+}
+
 TEST_CASE("sweep: a wrong varied key or value stops the study before anything runs, located like scene errors") {
   const std::string dir = wwtest::temp_dir("sweep_bad");
   const std::string study = dir + "/bad.study.toml";

@@ -3,6 +3,7 @@
 // fixed list of cases (a full grid, one parameter at a time around the base, several keys
 // together value by value, or an explicit list of cases), run on several processes or in shards,
 // and collected into results.csv and a study report.
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -14,21 +15,43 @@ namespace wirewave {
 
 /// A study's design: every combination of the values (Grid); one parameter at a time around the
 /// base (OneAtATime); every key's k-th value together in case k (Zip: the keys have as many values
-/// each); or the cases listed one by one, each a set of overrides (Cases: a pantograph swapped as
-/// several keys at once).
-enum class StudyDesign { Grid, OneAtATime, Zip, Cases };
-/// "grid" | "one_at_a_time" | "zip" | "cases".
+/// each); the cases listed one by one, each a set of overrides (Cases: a pantograph swapped as
+/// several keys at once); or random values drawn for every case (MonteCarlo: value by value as
+/// Zip, the values drawn from each key's distribution, seeded by the study's seed).
+enum class StudyDesign { Grid, OneAtATime, Zip, Cases, MonteCarlo };
+/// "grid" | "one_at_a_time" | "zip" | "cases" | "monte_carlo".
 const char* name_of(StudyDesign design);
 /// The design a name gives, or false.
 bool design_from_name(const std::string& name, StudyDesign& out);
+
+/// Whether a design takes every key's k-th value in case k (zip, Monte Carlo).
+bool value_by_value(StudyDesign design);
 
 /// One varied scene key and its values (TOML value texts).
 struct StudyParameter {
   std::string key;
   std::vector<std::string> values;
-  std::string base_value;  ///< the base scene's value of the key, as TOML text
-  SourceLoc loc;           ///< where it was given: study file line, or "--vary"
+  std::string base_value;    ///< the base scene's value of the key, as TOML text
+  SourceLoc loc;             ///< where it was given: study file line, or "--vary"
+  std::string distribution;  ///< Monte Carlo: what the values are drawn from, e.g. "normal(mean 120, sd 5)"
 };
+
+/// A distribution a Monte Carlo study draws a key's values from: normal (mean, sd; optionally
+/// truncated to [min, max] by drawing again) or uniform on [min, max].
+struct Distribution {
+  enum class Kind { Normal, Uniform } kind = Kind::Normal;
+  double mean = 0, sd = 0;
+  double min = -HUGE_VAL, max = HUGE_VAL;
+  /// "normal(mean 120, sd 5)", "normal(mean 120, sd 5, within 110 to 130)", "uniform(110 to 130)".
+  std::string text() const;
+};
+
+/// Case `case_index`'s value of parameter `parameter` of a Monte Carlo study seeded `seed`: a
+/// function of those three numbers alone (a counter-based generator, SplitMix64 over them, and
+/// Box-Muller for the normal), so a case draws the same value whichever machine, shard or order
+/// runs it. A truncated normal draws again (the next counters) until the value is inside, at most
+/// 1000 times (then the bound nearest the last draw).
+double draw_value(const Distribution& d, std::uint64_t seed, std::uint64_t case_index, std::uint64_t parameter);
 
 /// A whole study, as read from a study file or built from a scene and --vary options.
 struct Study {
@@ -49,6 +72,9 @@ struct Study {
   std::vector<std::string> case_names;
   std::vector<std::vector<int>> case_levels;
   std::vector<SourceLoc> case_locs;
+  /// Monte Carlo only: the seed every value is drawn from, and the number of cases.
+  std::uint64_t seed = 0;
+  int samples = 0;
 };
 
 /// One case of a study: which value of each parameter (-1: the base value) and its overrides.

@@ -167,10 +167,18 @@ int sweep(const SweepArgs& a) {
   // the values each parameter takes, before anything runs (a range is easily misread)
   if (!a.quiet)
     for (const auto& p : st.parameters) {
+      // (a Monte Carlo key: its distribution and its first draws; every value is in --check's cases)
+      const bool drawn = st.design == StudyDesign::MonteCarlo;
+      const std::size_t shown = drawn ? std::min<std::size_t>(p.values.size(), 5) : p.values.size();
       std::string values;
-      for (const auto& v : p.values) values += (values.empty() ? "" : ", ") + v;
-      std::printf("  %s: %s (%zu value%s)\n", p.key.c_str(), values.c_str(), p.values.size(),
-                  p.values.size() == 1 ? "" : "s");
+      for (std::size_t i = 0; i < shown; ++i) values += (values.empty() ? "" : ", ") + p.values[i];
+      if (shown < p.values.size()) values += ", ...";
+      if (drawn)
+        std::printf("  %s: %s, %zu values drawn with seed %llu: %s\n", p.key.c_str(), p.distribution.c_str(),
+                    p.values.size(), static_cast<unsigned long long>(st.seed), values.c_str());
+      else
+        std::printf("  %s: %s (%zu value%s)\n", p.key.c_str(), values.c_str(), p.values.size(),
+                    p.values.size() == 1 ? "" : "s");
     }
   std::fflush(stdout);
   // --check: the study and every case are valid; say what would run, run nothing

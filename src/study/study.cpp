@@ -124,7 +124,7 @@ bool case_count(const Study& st, std::uint64_t* out) {
     *out = st.case_levels.size();
     return true;
   }
-  if (st.design == StudyDesign::Zip) {  // (count_cases refuses keys of different counts first)
+  if (value_by_value(st.design)) {  // (count_cases refuses keys of different counts first)
     *out = st.parameters.empty() ? 1 : st.parameters[0].values.size();
     return true;
   }
@@ -168,13 +168,13 @@ Study load_study(const std::string& path, std::int64_t max_cases) {
     // a key the file lacks is located at its first line
     problems.push_back({n ? loc_of(path, n->source()) : SourceLoc{path, 1, 1}, key, what});
   };
-  const std::set<std::string> known = {"schema_version", "name", "description", "scene",
-                                       "design",         "set",  "vary",        "case"};
+  const std::set<std::string> known = {"schema_version", "name", "description", "scene", "design", "set",
+                                       "vary",           "case", "samples",     "seed",  "random"};
   for (auto&& [k, node] : t)
     if (!known.count(std::string(k.str())))
       problem(&node, std::string(k.str()),
               "unknown study key (allowed: schema_version, name, description, scene, design, set, [[vary]], "
-              "[[case]])");
+              "[[case]], samples, seed, [[random]])");
   if (auto v = t["schema_version"].value<int64_t>(); v && *v != 1)
     problem(t.get("schema_version"), "schema_version", "must be 1");
   st.name = t["name"].value_or(std::string());
@@ -191,7 +191,8 @@ Study load_study(const std::string& path, std::int64_t max_cases) {
   }
   const std::string design = t["design"].value_or(std::string("grid"));
   if (!design_from_name(design, st.design))
-    problem(t.get("design"), "design", "\"" + design + "\" is not allowed (one of grid, one_at_a_time, zip, cases)");
+    problem(t.get("design"), "design",
+            "\"" + design + "\" is not allowed (one of grid, one_at_a_time, zip, cases, monte_carlo)");
   if (const toml::node* sets = t.get("set")) {
     const toml::array* a = sets->as_array();
     if (!a) problem(sets, "set", "must be an array of \"KEY=VALUE\" strings, as --set takes");
@@ -321,6 +322,88 @@ Study load_study(const std::string& path, std::int64_t max_cases) {
   }
   if (st.design == StudyDesign::Cases && !t.contains("case"))
     problem(nullptr, "case", "design cases needs [[case]] tables, each with the overrides of one case");
+  // design = "monte_carlo": samples, seed and [[random]] tables (a key and its distribution each);
+  // every case's values are drawn here (draw_value), so the cases are a fixed list like any other
+  const bool mc = st.design == StudyDesign::MonteCarlo;
+  for (const char* k : {"samples", "seed", "random"})
+    if (!mc && t.contains(k)) problem(t.get(k), k, "belongs to a study of design = \"monte_carlo\"");
+  if (mc) {
+    if (t.contains("vary"))
+      problem(t.get("vary"), "vary", "design monte_carlo draws its keys' values from [[random]] tables, not [[vary]]");
+    const auto samples = t["samples"].value_exact<int64_t>();
+    const bool samples_ok = samples && *samples >= 1 && *samples <= max_cases;
+    if (!samples_ok)
+      problem(t.get("samples"), "samples",
+              "missing or not a whole number from 1 to " + std::to_string(max_cases) +
+                  " (the number of cases; raise the limit with --max-cases)");
+    const auto seed = t["seed"].value_exact<int64_t>();
+    if (!seed || *seed < 0)
+      problem(t.get("seed"), "seed",
+              "missing or not a whole number >= 0 (every value is drawn from it: the same seed, the same cases)");
+    const toml::array* random = t["random"].as_array();
+    std::vector<Distribution> drawn_from;
+    if (!random || !random->is_array_of_tables() || random->empty())
+      problem(t.get("random"), "random", "missing: give [[random]] tables, each a key and its distribution");
+    else
+      for (std::size_t i = 0; i < random->size(); ++i) {
+        const toml::table& r = *(*random)[i].as_table();
+        const std::string where = "random[" + std::to_string(i) + "]";
+        const auto bad = [&](const char* k, const std::string& what) {
+          problem(r.get(k) ? r.get(k) : &r, where + "." + k, what);
+        };
+        for (auto&& [k, node] : r)
+          if (k != "key" && k != "distribution" && k != "mean" && k != "sd" && k != "min" && k != "max")
+            problem(&node, where + "." + std::string(k.str()),
+                    "unknown key (allowed: key, distribution, mean, sd, min, max)");
+        StudyParameter q;
+        q.loc = loc_of(path, r.source());
+        const auto key = r["key"].value<std::string>();
+        if (!key || key->empty()) {
+          bad("key", "missing or empty (a scene key whose value is a number, e.g. catenary.contact_wire.tension_N)");
+          continue;
+        }
+        q.key = *key;
+        q.loc = loc_of(path, r.get("key")->source());
+        Distribution d;
+        const std::string kind = r["distribution"].value_or(std::string());
+        const auto number = [&](const char* k) { return r[k].value<double>(); };
+        const auto mean = number("mean"), sd = number("sd"), lo = number("min"), hi = number("max");
+        if (kind == "normal") {
+          if (!mean || !std::isfinite(*mean)) bad("mean", "a normal distribution needs its mean (a finite number)");
+          if (!sd || !std::isfinite(*sd) || *sd < 0)
+            bad("sd", "a normal distribution needs its standard deviation (a finite number >= 0)");
+          d.mean = mean.value_or(0);
+          d.sd = sd.value_or(0);
+          d.min = lo.value_or(-HUGE_VAL);
+          d.max = hi.value_or(HUGE_VAL);
+          if (d.min > d.mean || d.max < d.mean)
+            bad(lo && *lo > d.mean ? "min" : "max",
+                "the truncation [min, max] must hold the mean (most draws would fall outside otherwise)");
+        } else if (kind == "uniform") {
+          d.kind = Distribution::Kind::Uniform;
+          if (mean || sd) bad(mean ? "mean" : "sd", "a uniform distribution is given by min and max alone");
+          if (!lo || !hi || !std::isfinite(*lo) || !std::isfinite(*hi) || *lo >= *hi)
+            bad(lo && hi ? "max" : !lo ? "min" : "max", "a uniform distribution needs finite min < max");
+          d.min = lo.value_or(0);
+          d.max = hi.value_or(1);
+        } else {
+          bad("distribution", "\"" + kind + "\" is not a distribution (one of normal, uniform)");
+        }
+        q.distribution = d.text();
+        drawn_from.push_back(d);
+        st.parameters.push_back(std::move(q));
+      }
+    if (problems.empty()) {
+      st.samples = static_cast<int>(*samples);
+      st.seed = static_cast<std::uint64_t>(*seed);
+      for (std::size_t q = 0; q < st.parameters.size(); ++q)
+        for (int k = 0; k < st.samples; ++k) {
+          char buf[40];
+          std::snprintf(buf, sizeof buf, "%.17g", draw_value(drawn_from[q], st.seed, static_cast<std::uint64_t>(k), q));
+          st.parameters[q].values.push_back(buf);
+        }
+    }
+  }
   if (!problems.empty()) throw SceneError(problems);
   return st;
 }
@@ -390,7 +473,7 @@ void check_study(Study& st) {
   st.largest_case_cost_s = estimate_run_cost(base).cpu_s;
   std::vector<SceneProblem> problems;
   std::set<std::string> seen;
-  const bool whole_cases = st.design == StudyDesign::Zip || st.design == StudyDesign::Cases;
+  const bool whole_cases = value_by_value(st.design) || st.design == StudyDesign::Cases;
   for (auto& p : st.parameters) {
     if (!seen.insert(p.key).second) {
       problems.push_back({p.loc, p.key, "varied twice (give each key once, with all its values)"});
@@ -447,7 +530,7 @@ void check_study(Study& st) {
           SourceLoc at =
               st.design == StudyDesign::Cases ? st.case_locs[static_cast<std::size_t>(i)] : st.parameters[0].loc;
           for (const auto& p : st.parameters)
-            if (st.design == StudyDesign::Zip && p.key == q.key) at = p.loc;
+            if (value_by_value(st.design) && p.key == q.key) at = p.loc;
           problems.push_back({at, q.key, which + ": " + q.message});
         }
       }
@@ -458,7 +541,7 @@ void check_study(Study& st) {
 
 std::int64_t count_cases(const Study& st, std::int64_t max_cases) {
   // zipped keys go value by value, so each has as many values as the first
-  if (st.design == StudyDesign::Zip)
+  if (value_by_value(st.design))
     for (const auto& p : st.parameters)
       if (p.values.size() != st.parameters[0].values.size())
         throw scene_error(p.loc, p.key,
@@ -491,7 +574,7 @@ StudyCase study_case(const Study& st, int index) {
   c.level.assign(np, -1);
   if (st.design == StudyDesign::Cases) {
     c.level = st.case_levels.at(static_cast<std::size_t>(index));
-  } else if (st.design == StudyDesign::Zip) {
+  } else if (value_by_value(st.design)) {
     c.level.assign(np, index);
   } else if (st.design == StudyDesign::OneAtATime) {
     // the base case, then each parameter's values in turn
@@ -537,11 +620,15 @@ std::string study_toml(const Study& st, int case_count, int shard, int shard_cou
   o << "# The study these results belong to; `wirewave sweep-merge` reads it back.\nschema_version = 1\nname = "
     << json_string(st.name) << "\ndescription = " << json_string(st.description)
     << "\nsource = " << json_string(st.source_path) << "\nscene = " << json_string(st.scene_path)
-    << "\ndesign = " << json_string(name_of(st.design)) << "\npantographs = " << st.pantographs << "\nset = [";
+    << "\ndesign = " << json_string(name_of(st.design)) << "\npantographs = " << st.pantographs;
+  if (st.design == StudyDesign::MonteCarlo) o << "\nseed = " << st.seed << "\nsamples = " << st.samples;
+  o << "\nset = [";
   for (std::size_t i = 0; i < st.sets.size(); ++i) o << (i ? ", " : "") << json_string(st.sets[i]);
   o << "]\ncases = " << case_count << "\n\n[shard]\nindex = " << shard << "\ncount = " << shard_count << "\n";
   for (const auto& p : st.parameters) {
-    o << "\n[[vary]]\nkey = " << json_string(p.key) << "\nbase = " << json_string(p.base_value) << "\nvalues = [";
+    o << "\n[[vary]]\nkey = " << json_string(p.key) << "\nbase = " << json_string(p.base_value);
+    if (st.design == StudyDesign::MonteCarlo) o << "\ndistribution = " << json_string(p.distribution);
+    o << "\nvalues = [";
     for (std::size_t i = 0; i < p.values.size(); ++i) o << (i ? ", " : "") << json_string(p.values[i]);
     o << "]\n";
   }
@@ -610,7 +697,7 @@ Study read_study_toml(const std::string& path, int* case_count_out, int* shard, 
   // the study
   r.only(t,
          {"schema_version", "name", "description", "source", "scene", "design", "pantographs", "set", "cases", "shard",
-          "vary", "case"},
+          "vary", "case", "seed", "samples"},
          "");
   if (r.integer(t, "schema_version", "schema_version", 0, INT64_MAX) != 1)
     r.bad(t.get("schema_version"), "schema_version", "not 1, the schema this wirewave reads");
@@ -622,8 +709,16 @@ Study read_study_toml(const std::string& path, int* case_count_out, int* shard, 
   if (st.scene_path.empty()) r.bad(t.get("scene"), "scene", "empty");
   const std::string design = r.text(t, "design", "design");
   if (!design_from_name(design, st.design))
-    r.bad(t.get("design"), "design", "\"" + design + "\" is not a design (grid, one_at_a_time, zip or cases)");
+    r.bad(t.get("design"), "design",
+          "\"" + design + "\" is not a design (grid, one_at_a_time, zip, cases or monte_carlo)");
   st.pantographs = static_cast<int>(r.integer(t, "pantographs", "pantographs", 1, 1000));
+  if (st.design == StudyDesign::MonteCarlo) {
+    st.seed = static_cast<std::uint64_t>(r.integer(t, "seed", "seed", 0, INT64_MAX));
+    st.samples = static_cast<int>(r.integer(t, "samples", "samples", 1, kMaxCasesCeiling));
+  } else {
+    for (const char* k : {"seed", "samples"})
+      if (t.contains(k)) r.bad(t.get(k), k, std::string("in a study of design ") + name_of(st.design));
+  }
   st.sets = r.texts(t, "set", "set", false);
   const std::int64_t cases = r.integer(t, "cases", "cases", 0, kMaxCasesCeiling);
   // its share
@@ -645,13 +740,17 @@ Study read_study_toml(const std::string& path, int* case_count_out, int* shard, 
   for (std::size_t i = 0; i < tables->size(); ++i) {
     const toml::table& v = *(*tables)[i].as_table();
     const std::string where = "vary[" + std::to_string(i) + "].";
-    r.only(v, {"key", "base", "values"}, where);
+    if (st.design == StudyDesign::MonteCarlo)
+      r.only(v, {"key", "base", "distribution", "values"}, where);
+    else
+      r.only(v, {"key", "base", "values"}, where);
     StudyParameter p;
     p.key = r.text(v, "key", where + "key");
     if (p.key.empty() || !keys.insert(p.key).second)
       r.bad(v.get("key"), where + "key", p.key.empty() ? "empty" : "\"" + p.key + "\" varied twice");
     p.base_value = r.text(v, "base", where + "base");
     p.values = r.texts(v, "values", where + "values", true);
+    if (st.design == StudyDesign::MonteCarlo) p.distribution = r.text(v, "distribution", where + "distribution");
     p.loc = loc_of(path, v.source());
     st.parameters.push_back(std::move(p));
   }
@@ -687,11 +786,13 @@ Study read_study_toml(const std::string& path, int* case_count_out, int* shard, 
   }
   // the case count must be the one the values give
   std::uint64_t expected = 0;
-  if (st.design == StudyDesign::Zip)
+  if (value_by_value(st.design))
     for (std::size_t q = 0; q < st.parameters.size(); ++q)
       if (st.parameters[q].values.size() != st.parameters[0].values.size())
         r.bad(&t, "vary[" + std::to_string(q) + "].values",
               "not as many values as vary[0] (design zip takes the keys' values together)");
+  if (st.design == StudyDesign::MonteCarlo && st.parameters[0].values.size() != static_cast<std::size_t>(st.samples))
+    r.bad(t.get("samples"), "samples", "not the number of values of each [[vary]]");
   if (!case_count(st, &expected) || expected != static_cast<std::uint64_t>(cases))
     r.bad(t.get("cases"), "cases",
           std::to_string(cases) + ", but the [[vary]] values give " +
@@ -851,12 +952,55 @@ const char* name_of(StudyDesign design) {
       return "zip";
     case StudyDesign::Cases:
       return "cases";
+    case StudyDesign::MonteCarlo:
+      return "monte_carlo";
   }
   return "?";
 }
 
+bool value_by_value(StudyDesign design) { return design == StudyDesign::Zip || design == StudyDesign::MonteCarlo; }
+
+std::string Distribution::text() const {
+  if (kind == Kind::Uniform) return "uniform(" + number_text(min) + " to " + number_text(max) + ")";
+  std::string t = "normal(mean " + number_text(mean) + ", sd " + number_text(sd);
+  if (std::isfinite(min) || std::isfinite(max))
+    t += ", within " + (std::isfinite(min) ? number_text(min) : std::string("-inf")) + " to " +
+         (std::isfinite(max) ? number_text(max) : std::string("inf"));
+  return t + ")";
+}
+
+namespace {
+// SplitMix64's finaliser: a well-mixed 64-bit function of a counter
+std::uint64_t mix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+// the k-th uniform number in (0, 1) of one (seed, case, parameter): 53 random bits, never 0 or 1
+double uniform01(std::uint64_t seed, std::uint64_t case_index, std::uint64_t parameter, std::uint64_t k) {
+  const std::uint64_t h = mix64(mix64(mix64(mix64(seed) ^ case_index) ^ parameter) ^ k);
+  return (static_cast<double>(h >> 11) + 0.5) * 0x1.0p-53;
+}
+}  // namespace
+
+double draw_value(const Distribution& d, std::uint64_t seed, std::uint64_t case_index, std::uint64_t parameter) {
+  if (d.kind == Distribution::Kind::Uniform) return d.min + (d.max - d.min) * uniform01(seed, case_index, parameter, 0);
+  double x = d.mean;
+  for (std::uint64_t attempt = 0; attempt < 1000; ++attempt) {
+    // Box-Muller: two uniforms, one normal
+    const double u1 = uniform01(seed, case_index, parameter, 2 * attempt);
+    const double u2 = uniform01(seed, case_index, parameter, 2 * attempt + 1);
+    x = d.mean + d.sd * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+    if (x >= d.min && x <= d.max) return x;
+  }
+  return std::clamp(x, d.min, d.max);
+}
+
 bool design_from_name(const std::string& name, StudyDesign& out) {
-  for (StudyDesign d : {StudyDesign::Grid, StudyDesign::OneAtATime, StudyDesign::Zip, StudyDesign::Cases})
+  for (StudyDesign d :
+       {StudyDesign::Grid, StudyDesign::OneAtATime, StudyDesign::Zip, StudyDesign::Cases, StudyDesign::MonteCarlo})
     if (name == name_of(d)) {
       out = d;
       return true;

@@ -109,6 +109,16 @@ std::string key_label(const std::string& key) {
   return leaf + " [" + k->unit + "] (" + key + ")";
 }
 
+// the p-quantile (0..1) of sorted values, interpolated between order statistics (the "type 7"
+// definition of Hyndman and Fan, numpy's default): p = 0 the least, p = 1 the largest
+double quantile(const std::vector<double>& sorted, double p) {
+  if (sorted.empty()) return std::nan("");
+  const double h = (static_cast<double>(sorted.size()) - 1) * p;
+  const auto i = static_cast<std::size_t>(std::floor(h));
+  if (i + 1 >= sorted.size()) return sorted.back();
+  return sorted[i] + (h - static_cast<double>(i)) * (sorted[i + 1] - sorted[i]);
+}
+
 // the mean of a statistic over the rows at each value of the parameter (marginal means)
 std::map<std::string, double> marginal(const std::vector<const ResultRow*>& rows, int param_col, int stat_col) {
   std::map<std::string, std::pair<double, int>> acc;
@@ -335,6 +345,161 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
     }
   }
 
+  // Monte Carlo: per pantograph, each statistic's spread over the cases (percentiles, histograms),
+  // how its mean and 95th percentile settle as cases are added, the share of cases failing each
+  // check, and the worst cases
+  const bool drawn = st.design == StudyDesign::MonteCarlo;
+  const std::vector<std::pair<std::string, std::string>> spread_stats = {{"mean_force_N", "Fm [N]"},
+                                                                         {"std_force_N", "sd [N]"},
+                                                                         {"stat_max_force_N", "Fm + 3 sd [N]"},
+                                                                         {"stat_min_force_N", "Fm - 3 sd [N]"},
+                                                                         {"max_force_N", "max [N]"},
+                                                                         {"min_force_N", "min [N]"},
+                                                                         {"contact_loss_percent", "contact loss [%]"},
+                                                                         {"arcing_percent", "arcing [%]"}};
+  std::vector<NamedFigure> spread;
+  std::ostringstream spread_html;
+  auto values_of = [&](const std::string& column) {
+    std::vector<double> out;  // in case order, the cases that ran
+    for (const auto& r : rows) {
+      double v = 0;
+      if (r.ok && number(cell(r, col.of(column)), &v)) out.push_back(v);
+    }
+    return out;
+  };
+  for (int i = 0; i < st.pantographs && drawn; ++i) {
+    const std::string pre = "p" + std::to_string(i) + "_", who = who_of(i);
+    // the percentile table
+    spread_html
+        << "<h3>" << html_escape(who) << "</h3><table><tr><th>statistic</th><th>cases</th><th>mean</th>"
+        << "<th>5th percentile</th><th>median</th><th>95th percentile</th><th>least</th><th>largest</th></tr>\n";
+    for (const auto& [name, label] : spread_stats) {
+      std::vector<double> v = values_of(pre + name);
+      if (v.empty()) continue;
+      double sum = 0;
+      for (double x : v) sum += x;
+      std::sort(v.begin(), v.end());
+      spread_html << "<tr><td>" << html_escape(label) << "</td><td class=\"n\">" << v.size() << "</td><td class=\"n\">"
+                  << fmt(sum / static_cast<double>(v.size())) << "</td><td class=\"n\">" << fmt(quantile(v, 0.05))
+                  << "</td><td class=\"n\">" << fmt(quantile(v, 0.5)) << "</td><td class=\"n\">"
+                  << fmt(quantile(v, 0.95)) << "</td><td class=\"n\">" << fmt(v.front()) << "</td><td class=\"n\">"
+                  << fmt(v.back()) << "</td></tr>\n";
+    }
+    spread_html << "</table>\n";
+    // histograms of Fm, sd and Fm + 3 sd with the 5th, 50th and 95th percentiles marked
+    for (const auto& [name, label] : {spread_stats[0], spread_stats[1], spread_stats[2]}) {
+      std::vector<double> v = values_of(pre + name);
+      if (v.size() < 2) continue;
+      std::sort(v.begin(), v.end());
+      const int bins = std::clamp(static_cast<int>(std::ceil(std::sqrt(static_cast<double>(v.size())))), 5, 40);
+      const double lo = v.front(), hi = v.back(), w = hi > lo ? (hi - lo) / bins : 1.0;
+      Figure f;
+      f.title = "Spread of " + label.substr(0, label.find(" [")) + " of " + who + " over " + std::to_string(v.size()) +
+                " cases";
+      f.x.label = label;
+      f.y_left.label = "share of the cases [%]";
+      Series b;
+      b.kind = Series::Kind::Bars;
+      std::vector<double> count(static_cast<std::size_t>(bins), 0.0);
+      for (double x : v) count[static_cast<std::size_t>(std::clamp(static_cast<int>((x - lo) / w), 0, bins - 1))] += 1;
+      for (int j = 0; j < bins; ++j) {
+        b.x.push_back(lo + (j + 0.5) * w);
+        b.y.push_back(100.0 * count[static_cast<std::size_t>(j)] / static_cast<double>(v.size()));
+      }
+      f.series = {b};
+      f.marks_x = {quantile(v, 0.05), quantile(v, 0.5), quantile(v, 0.95)};
+      f.mark_labels = {"5 %", "median", "95 %"};
+      spread.push_back({pre + name + "_spread", f});
+    }
+    // convergence: mean and 95th percentile of sd over the first n cases (at most 200 points)
+    {
+      const std::vector<double> v = values_of(pre + "std_force_N");
+      Figure f;
+      f.title = "Convergence of sd of " + who + ": mean and 95th percentile over the first n cases";
+      f.x.label = "cases n";
+      f.y_left.label = "standard deviation sd [N]";
+      Series mean, p95;
+      mean.label = "mean of sd";
+      p95.label = "95th percentile of sd";
+      p95.color = 1;
+      const std::size_t points = std::min<std::size_t>(v.size(), 200);
+      for (std::size_t j = 1; j <= points; ++j) {
+        const std::size_t n = std::max<std::size_t>(1, v.size() * j / points);
+        std::vector<double> first(v.begin(), v.begin() + static_cast<long>(n));
+        double sum = 0;
+        for (double x : first) sum += x;
+        std::sort(first.begin(), first.end());
+        mean.x.push_back(static_cast<double>(n));
+        mean.y.push_back(sum / static_cast<double>(n));
+        p95.x.push_back(static_cast<double>(n));
+        p95.y.push_back(quantile(first, 0.95));
+      }
+      f.series = {mean, p95};
+      if (v.size() >= 2) spread.push_back({pre + "sd_convergence", f});
+    }
+    // the share of the cases failing each check (the failed checks' ids of each case)
+    std::map<std::string, int> failing;
+    int judged = 0, failed_cases = 0;
+    for (const auto& r : rows) {
+      if (!r.ok) continue;
+      ++judged;
+      const std::string word = cell(r, col.of(pre + "quality"));
+      failed_cases += word == "fail" ? 1 : 0;
+      std::istringstream ids(cell(r, col.of(pre + "failed_checks")));
+      for (std::string id; ids >> id;) ++failing[id];
+    }
+    spread_html << "<p>Verdict: " << failed_cases << " of " << judged << " cases fail ("
+                << fmt(judged ? 100.0 * failed_cases / judged : 0.0, 3) << " %).</p>";
+    if (!failing.empty()) {
+      spread_html << "<table><tr><th>check</th><th>cases failing</th><th>share</th></tr>\n";
+      for (const auto& [id, n] : failing)
+        spread_html << "<tr><td class=\"mark\">" << html_escape(id) << "</td><td class=\"n\">" << n
+                    << "</td><td class=\"n\">" << fmt(100.0 * n / judged, 3) << " %</td></tr>\n";
+      spread_html << "</table>\n";
+    }
+    // the worst cases: largest sd first
+    std::vector<std::pair<double, const ResultRow*>> worst;
+    for (const auto& r : rows) {
+      double v = 0;
+      if (r.ok && number(cell(r, col.of(pre + "std_force_N")), &v)) worst.push_back({v, &r});
+    }
+    std::stable_sort(worst.begin(), worst.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    if (!worst.empty()) {
+      spread_html << "<p>The worst cases (largest sd):</p><div class=\"wide\"><table><tr><th>case</th><th>sd [N]</th>"
+                  << "<th>Fm + 3 sd [N]</th>";
+      for (const auto& q : st.parameters) spread_html << "<th class=\"mark\">" << html_escape(q.key) << "</th>";
+      spread_html << "<th>report</th></tr>\n";
+      for (std::size_t j = 0; j < std::min<std::size_t>(worst.size(), 5); ++j) {
+        const ResultRow& r = *worst[j].second;
+        double fm3 = 0;
+        number(cell(r, col.of(pre + "stat_max_force_N")), &fm3);
+        spread_html << "<tr><td class=\"n\">" << r.index << "</td><td class=\"n\">" << fmt(worst[j].first)
+                    << "</td><td class=\"n\">" << fmt(fm3) << "</td>";
+        // (the drawn values to 6 digits here; exact in results.csv and the case's --set)
+        for (std::size_t q = 0; q < np; ++q) {
+          double x = 0;
+          const std::string& text = cell(r, static_cast<long>(3 + q));
+          spread_html << "<td class=\"n\">" << html_escape(number(text, &x) ? fmt(x, 6) : text) << "</td>";
+        }
+        const std::string report = case_folder(r.index) + "/index.html";
+        spread_html << "<td>" << (fs::exists(dir + "/" + report) ? "<a href=\"" + report + "\">report</a>" : "")
+                    << "</td></tr>\n";
+      }
+      spread_html << "</table></div>\n";
+    }
+  }
+  // Monte Carlo: the statistics against each drawn key as points (each case its own value)
+  if (drawn)
+    for (auto& nf : against) {
+      std::vector<Series> dots;
+      for (auto& sr : nf.figure.series)
+        if (sr.kind == Series::Kind::Line) {
+          sr.kind = Series::Kind::Markers;
+          dots.push_back(sr);
+        }
+      nf.figure.series = dots;
+    }
+
   // the verdict's Fm limits against speed with every case's point, from the base scene's criteria set
   std::vector<NamedFigure> verdict;
   std::string verdict_set;
@@ -373,13 +538,18 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
   const char* design_text = st.design == StudyDesign::Grid         ? "full grid (every combination)"
                             : st.design == StudyDesign::OneAtATime ? "one parameter at a time around the base"
                             : st.design == StudyDesign::Zip        ? "keys varied together, value by value (zip)"
-                                                                   : "cases listed one by one";
+                            : st.design == StudyDesign::Cases      ? "cases listed one by one"
+                                                                   : "Monte Carlo";
   o << "</td></tr><tr><th>design</th><td>" << design_text << "</td></tr><tr><th>cases</th><td>" << rows.size() << " ("
     << failed << " failed)</td></tr></table>\n<table>"
     << "<tr><th>parameter</th><th>base value</th><th>values</th></tr>\n";
   for (const auto& p : st.parameters) {
     o << "<tr><td class=\"mark\">" << html_escape(p.key) << "</td><td>" << html_escape(p.base_value) << "</td><td>";
-    for (std::size_t j = 0; j < p.values.size(); ++j) o << (j ? ", " : "") << html_escape(p.values[j]);
+    if (drawn)
+      o << html_escape(p.distribution) << ", " << p.values.size() << " values drawn with seed " << st.seed
+        << " (each case's in the case table and results.csv)";
+    else
+      for (std::size_t j = 0; j < p.values.size(); ++j) o << (j ? ", " : "") << html_escape(p.values[j]);
     o << "</td></tr>\n";
   }
   o << "</table></section>\n";
@@ -394,6 +564,14 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
          "one case (the statistical minimum and maximum the criteria sets check, docs/criteria.md), in case order. A "
          "case may change "
          "several keys at once, so the study shows no change per key.</p>\n";
+  } else if (drawn) {
+    o << "<section id=\"sensitivity\"><h2>Spread over the cases</h2><p>Every statistic over the cases that ran: "
+         "mean, 5th, 50th and 95th percentiles (interpolated between the sorted cases, Hyndman and Fan's type 7), "
+         "least and largest; histograms of Fm, sd and Fm + 3 sd; how the mean and the 95th percentile of sd settle "
+         "as cases are added (if the last part of the curves still moves, more samples are needed); the share of "
+         "the cases failing each check of the verdict; and the worst cases.</p>\n"
+      << spread_html.str();
+    for (const auto& f : spread) o << figure_html(f);
   } else {
     o << "<section id=\"sensitivity\"><h2>Sensitivity ranking</h2><p>The keys of a zip study change together, so "
          "no change can be put down to one of them: no ranking. The figures below show the statistics against each "
@@ -462,7 +640,7 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
     << date << "</td></tr></table></section>\n</body></html>\n";
 
   write_text_file(dir + "/index.html", o.str());
-  for (const auto* group : {&sensitivity, &against, &verdict})
+  for (const auto* group : {&sensitivity, &against, &verdict, &spread})
     for (const auto& f : *group) {
       write_figure_png(f.figure, dir + "/" + f.name + ".png");
       write_figure_svg(f.figure, dir + "/" + f.name + ".svg");

@@ -159,7 +159,7 @@ TEST_CASE("sweep: zip varies keys together value by value; unequal value counts 
   CHECK(r.code != 0);  // one design at a time
 }
 
-TEST_CASE("sweep: design cases swaps a whole pantograph per case; shards merge; bad cases are located") {
+TEST_CASE("sweep: design cases swaps a whole pantograph per case; shards merge; bad cases are located", "[slow]") {
   const std::string dir = wwtest::temp_dir("sweep_cases");
   const std::string study = dir + "/two.study.toml";
   const std::string head = "schema_version = 1\nscene = " + en_scene() +
@@ -223,6 +223,131 @@ TEST_CASE("sweep: design cases swaps a whole pantograph per case; shards merge; 
   r = run_cli("sweep '" + study + "' --vary 'run.speed_kmh=[200]' --check");
   CHECK(r.code == 2);
   CHECK(r.err.find("--vary cannot add to them") != std::string::npos);
+}
+
+TEST_CASE("sweep: every shipped study is valid and lists its cases", "[slow]") {
+  int studies = 0;
+  for (const auto& e : fs::directory_iterator(std::string(WIREWAVE_SOURCE_DIR) + "/scenes/studies")) {
+    if (e.path().extension() != ".toml") continue;
+    INFO(e.path());
+    const auto r = run_cli("sweep '" + e.path().string() + "' --check");
+    CHECK(r.code == 0);
+    CHECK(r.out.find("case 0") != std::string::npos);
+    ++studies;
+  }
+  CHECK(studies >= 6);
+}
+
+TEST_CASE("sweep: Monte Carlo draws: a function of seed, case and key alone, with the distribution asked for") {
+  using wirewave::Distribution;
+  using wirewave::draw_value;
+  // n draws of a standard normal: the sample mean within 4 standard errors (1 / sqrt(n)), the sample
+  // sd within 4 of its standard errors (about 1 / sqrt(2 n)): a chance below 1e-4 of a false alarm,
+  // and a deterministic generator, so the test gives the same answer every run
+  const int n = 20000;
+  Distribution normal;
+  normal.mean = 3.0;
+  normal.sd = 2.0;
+  double sum = 0, sum2 = 0;
+  for (int k = 0; k < n; ++k) {
+    const double x = draw_value(normal, 11, static_cast<std::uint64_t>(k), 0);
+    sum += x;
+    sum2 += x * x;
+  }
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  CHECK(std::abs(mean - 3.0) < 4 * 2.0 / std::sqrt(n));
+  CHECK(std::abs(sd - 2.0) < 4 * 2.0 / std::sqrt(2.0 * n));
+  // uniform on [2, 5]: inside, mean 3.5 within 4 standard errors (3 / sqrt(12 n))
+  Distribution uniform;
+  uniform.kind = Distribution::Kind::Uniform;
+  uniform.min = 2;
+  uniform.max = 5;
+  sum = 0;
+  int outside = 0;
+  for (int k = 0; k < n; ++k) {
+    const double x = draw_value(uniform, 11, static_cast<std::uint64_t>(k), 1);
+    outside += x > 2 && x < 5 ? 0 : 1;
+    sum += x;
+  }
+  CHECK(outside == 0);
+  CHECK(std::abs(sum / n - 3.5) < 4 * 3.0 / std::sqrt(12.0 * n));
+  // a truncated normal stays inside its bounds
+  Distribution truncated = normal;
+  truncated.min = 2.5;
+  truncated.max = 4.0;
+  outside = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double x = draw_value(truncated, 3, static_cast<std::uint64_t>(k), 0);
+    outside += x >= 2.5 && x <= 4.0 ? 0 : 1;
+  }
+  CHECK(outside == 0);
+  // the same seed, case and key: the same value; another of any of them: another value
+  const double a = draw_value(normal, 5, 7, 1);
+  CHECK(draw_value(normal, 5, 7, 1) == a);
+  CHECK(draw_value(normal, 6, 7, 1) != a);
+  CHECK(draw_value(normal, 5, 8, 1) != a);
+  CHECK(draw_value(normal, 5, 7, 2) != a);
+}
+
+TEST_CASE("sweep: monte_carlo cases are drawn from the seed, rerun alike on any jobs or shards, and reported",
+          "[slow]") {
+  const std::string dir = wwtest::temp_dir("sweep_mc");
+  auto study_text = [&](int seed) {
+    return "schema_version = 1\nscene = " + en_scene() +
+           "\nset = ['run.model=\"stiffness\"']\ndesign = \"monte_carlo\"\nsamples = 6\nseed = " +
+           std::to_string(seed) +
+           "\n\n[[random]]\nkey = \"catenary.contact_wire.tension_N\"\ndistribution = \"normal\"\nmean = 20000.0\n"
+           "sd = 500.0\n\n[[random]]\nkey = \"pantograph[0].static_force_N\"\ndistribution = \"uniform\"\nmin = "
+           "110.0\nmax = 130.0\n";
+  };
+  const std::string study = dir + "/mc.study.toml", other = dir + "/other.study.toml";
+  std::ofstream(study) << study_text(1);
+  std::ofstream(other) << study_text(2);
+  const auto plan = run_cli("sweep '" + study + "' --check");
+  REQUIRE(plan.code == 0);
+  CHECK(plan.out.find("normal(mean 20000, sd 500), 6 values drawn with seed 1") != std::string::npos);
+  CHECK(run_cli("sweep '" + study + "' --check").out == plan.out);
+  const auto second = run_cli("sweep '" + other + "' --check");
+  REQUIRE(second.code == 0);
+  CHECK(second.out.substr(second.out.find("case 0")) != plan.out.substr(plan.out.find("case 0")));
+  // one job, two jobs and three merged shards: byte-identical results
+  REQUIRE(run_cli("sweep '" + study + "' -j 1 -o '" + dir + "/j1' --quiet").code == 0);
+  REQUIRE(run_cli("sweep '" + study + "' -j 2 --no-case-reports -o '" + dir + "/j2' --quiet").code == 0);
+  for (int k = 1; k <= 3; ++k)
+    REQUIRE(run_cli("sweep '" + study + "' --no-case-reports --shard " + std::to_string(k) + "/3 -o '" + dir + "/s" +
+                    std::to_string(k) + "' --quiet")
+                .code == 0);
+  const auto merged =
+      run_cli("sweep-merge '" + dir + "/s1' '" + dir + "/s2' '" + dir + "/s3' -o '" + dir + "/merged' --quiet");
+  INFO(merged.err);
+  REQUIRE(merged.code == 0);
+  const std::string one = wwtest::read_file(dir + "/j1/results.csv");
+  CHECK(one == wwtest::read_file(dir + "/j2/results.csv"));
+  CHECK(one == wwtest::read_file(dir + "/merged/results.csv"));
+  // each case's drawn values in its row, exactly as --check gave them to it
+  std::vector<std::string> header;
+  const auto rows = wirewave::read_results_csv(dir + "/j1/results.csv", &header);
+  REQUIRE(rows.size() == 6);
+  CHECK(plan.out.find("'catenary.contact_wire.tension_N=" + rows[3].cells[3] + "'") != std::string::npos);
+  // the report: percentiles, spread, convergence, the worst cases linked to their reports
+  const std::string html = wwtest::read_file(dir + "/j1/index.html");
+  CHECK(html.find("95th percentile") != std::string::npos);
+  CHECK(html.find("The worst cases") != std::string::npos);
+  CHECK(html.find("href=\"cases/case_000") != std::string::npos);
+  CHECK(fs::exists(dir + "/j1/p0_sd_convergence.png"));
+  CHECK(fs::exists(dir + "/j1/p0_std_force_N_spread.png"));
+  // bad random keys: located, nothing written
+  const std::string bad = dir + "/bad.study.toml";
+  std::ofstream(bad) << "schema_version = 1\nscene = " << en_scene()
+                     << "\ndesign = \"monte_carlo\"\nsamples = 4\nseed = 1\n\n[[random]]\nkey = \"run.speed_kmh\"\n"
+                        "distribution = \"gauss\"\n\n[[random]]\nkey = \"pantograph[0].static_force_N\"\n"
+                        "distribution = \"normal\"\nmean = 120.0\nsd = -1.0\n";
+  const auto refused = run_cli("sweep '" + bad + "' -o '" + dir + "/bad'");
+  CHECK(refused.code == 2);
+  CHECK(refused.err.find(bad + ":9:16: error: random[0].distribution: \"gauss\" is not a distribution") !=
+        std::string::npos);
+  CHECK(refused.err.find(bad + ":15:6: error: random[1].sd:") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/bad"));
 }
 
 TEST_CASE("sweep: a wrong varied key or value stops the study before anything runs, located like scene errors") {

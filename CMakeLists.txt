@@ -173,6 +173,9 @@ if(WIREWAVE_BUILD_APP)
     src/study/study_report.cpp
   )
   target_link_libraries(wirewave_app PUBLIC wirewave_viz PRIVATE tomlplusplus::tomlplusplus)
+  # a Monte Carlo study's draws are the same on every machine only if no multiply-add is fused
+  # (which -march=native would allow): draw_value stays plain IEEE arithmetic
+  set_source_files_properties(src/study/study.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
   # the executable: a thin CLI11 layer, one file per subcommand; it finds its bundled scenes
   # where it is (the build tree links them into share/wirewave, the install puts them there)

@@ -142,17 +142,28 @@ int sweep(const SweepArgs& a) {
   const std::vector<std::string> inputs = {a.input, st.scene_path};
   if (!a.check) check_output_dir(a.out_dir, inputs);  // refused before the cases run, not after them
   st.sets.insert(st.sets.end(), a.sets.begin(), a.sets.end());
+  // --one-at-a-time and --zip choose between the designs of [[vary]] keys; a file's own other
+  // design stays (its cases or draws are not [[vary]] values), and takes no --vary
+  if ((a.one_at_a_time || a.zip) && st.design != StudyDesign::Grid)
+    throw scene_error({a.one_at_a_time ? "--one-at-a-time" : "--zip", 0, 0}, "design",
+                      std::string("the study file gives design = \"") + name_of(st.design) +
+                          "\" (the option chooses the design of a grid study or a scene's --vary keys)");
   if (a.one_at_a_time) st.design = StudyDesign::OneAtATime;
   if (a.zip) st.design = StudyDesign::Zip;
-  if (st.design == StudyDesign::Cases && !a.vary.empty())
+  if ((st.design == StudyDesign::Cases || st.design == StudyDesign::MonteCarlo) && !a.vary.empty())
     throw scene_error({"--vary", 0, 0}, "vary",
-                      "a study of design cases lists its cases as [[case]] tables; --vary cannot add to them (give "
-                      "another [[case]])");
+                      st.design == StudyDesign::Cases
+                          ? "a study of design cases lists its cases as [[case]] tables; --vary cannot add to them "
+                            "(give another [[case]])"
+                          : "a study of design monte_carlo draws its keys from [[random]] tables; --vary cannot add "
+                            "to them (give another [[random]])");
   for (const auto& v : a.vary) add_vary(st, v, max_cases);
   if (st.parameters.empty())
     throw scene_error(a.vary.empty() ? SourceLoc{a.input, 1, 1} : SourceLoc{"--vary", 0, 0}, "vary",
-                      "nothing to vary (the file has no [[vary]] table: give [[vary]] tables or --vary "
-                      "KEY=START:STOP:COUNT)");
+                      st.design == StudyDesign::Cases
+                          ? "nothing to vary (no [[case]] sets a key: give each case its overrides in set = [...])"
+                          : "nothing to vary (the file has no [[vary]] table: give [[vary]] tables or --vary "
+                            "KEY=START:STOP:COUNT)");
   (void)count_cases(st, max_cases);
   check_study(st);  // every key and value checked before anything runs
   const auto all = expand_cases(st);

@@ -79,12 +79,7 @@ bool rederive(const spec::KeySpec& k, const SceneDesc& s, const SceneDesc& blank
   if (same(k, v, k.get(blank, index))) return true;
   const auto it = s.value_text.find(key);
   if (it == s.value_text.end()) return false;
-  std::ostringstream printed;
-  if (k.type == spec::ValueType::String)
-    printed << '"' << v.text << '"';
-  else
-    printed << v.number;
-  return printed.str() == it->second;
+  return spec::value_text(k, v) == it->second;  // (the loader prints its derived values this one way)
 }
 
 // the scene as TOML: root keys dotted, then one [[pantograph]] table each, then [provenance];

@@ -867,20 +867,16 @@ SceneDesc Loader::run(const std::string& text, const std::vector<Override>& over
     const std::size_t typed = problems_.size();
     cross_check(desc_, problems_);
     for (std::size_t i = typed; i < problems_.size(); ++i) problems_[i].consistency = true;
-    // the derived defaults, as text
-    auto num = [](double x) {
-      std::ostringstream o;
-      o << x;
-      return o.str();
-    };
-    desc_.value_text["name"] = "\"" + desc_.name + "\"";
+    // the derived defaults, as text (written as every value is: exact)
+    const auto num = [](double x) { return spec::float_text(x); };
+    desc_.value_text["name"] = quoted_string(desc_.name);
     desc_.value_text["run.start_m"] = num(desc_.run.start_m);
     desc_.value_text["run.end_m"] = num(desc_.run.end_m);
     desc_.value_text["analysis.window_start_m"] = num(desc_.analysis.window_start_m);
     desc_.value_text["analysis.window_end_m"] = num(desc_.analysis.window_end_m);
     desc_.value_text["analysis.criteria"] = quoted_string(desc_.analysis.criteria);
     for (std::size_t i = 0; i < desc_.pantographs.size(); ++i)
-      desc_.value_text["pantograph[" + std::to_string(i) + "].name"] = "\"" + desc_.pantographs[i].name + "\"";
+      desc_.value_text["pantograph[" + std::to_string(i) + "].name"] = quoted_string(desc_.pantographs[i].name);
   }
   if (!problems_.empty()) fail();
   stamp_finished(desc_);

@@ -670,10 +670,6 @@ std::string describe_allowed(const KeySpec& k) {
   return o.str();
 }
 
-namespace {
-// a float as the shortest TOML text that reads back to the same double, with a '.' or an exponent
-// so that TOML reads a float: fixed notation from 1e-4 to 1e16 (5.8, 6.0, 500000.0, 0.0005),
-// an exponent outside (1e-07)
 std::string float_text(double x) {
   if (std::isnan(x)) return "nan";
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
@@ -686,12 +682,11 @@ std::string float_text(double x) {
   if (s.find_first_of(".e") == std::string::npos) s += ".0";
   return s;
 }
-}  // namespace
 
 std::string value_text(const KeySpec& k, const Value& v) {
   switch (k.type) {
     case ValueType::String:
-      return '"' + v.text + '"';
+      return quoted_string(v.text);
     case ValueType::Int:
       return std::to_string(static_cast<long long>(v.number));
     case ValueType::Float:

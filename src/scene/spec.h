@@ -99,6 +99,11 @@ std::string closest_choice(const KeySpec& k, const std::string& value);
 /// Human-readable range of a key, e.g. "> 0 N", "one of stiffness", "2 to 10 values".
 std::string describe_allowed(const KeySpec& k);
 
+/// A float as the shortest TOML text that reads back to the same double, with a '.' or an exponent
+/// so that TOML reads a float: fixed notation from 1e-4 to 1e16 (5.8, 6.0, 500000.0, 0.0005), an
+/// exponent outside (1e-07).
+std::string float_text(double x);
+
 /// A value as TOML text, the one way a value is printed (the reference's defaults, run.toml, the
 /// report's scene table, a study's values): exact (it reads back to the same value), as short as
 /// that allows, floats with a '.' or an exponent (6.0, not 6).

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "../io/csv.h"
+#include "../scene/spec.h"
 #include "../scene/toml_file.h"
 #include "wirewave/interrupt.h"
 #include "wirewave/metrics.h"
@@ -376,9 +377,19 @@ Study load_study(const std::string& path, std::int64_t max_cases) {
           d.sd = sd.value_or(0);
           d.min = lo.value_or(-HUGE_VAL);
           d.max = hi.value_or(HUGE_VAL);
-          if (d.min > d.mean || d.max < d.mean)
+          if ((lo && !std::isfinite(*lo)) || (hi && !std::isfinite(*hi)))
+            bad(lo && !std::isfinite(*lo) ? "min" : "max", "a truncation bound must be a finite number");
+          else if (d.min > d.mean || d.max < d.mean)
             bad(lo && *lo > d.mean ? "min" : "max",
                 "the truncation [min, max] must hold the mean (most draws would fall outside otherwise)");
+          else if (d.sd > 0) {
+            // the share of the normal inside [min, max]: at least 1 %, so that redrawing ends
+            const auto cdf = [&](double x) { return 0.5 * std::erfc(-(x - d.mean) / (d.sd * std::sqrt(2.0))); };
+            const double kept = cdf(d.max) - cdf(d.min);
+            if (kept < 0.01)
+              bad("max", "the truncation [min, max] keeps " + number_text(100 * kept) +
+                             " % of the normal (at least 1 %: widen it, or give a uniform distribution)");
+          }
         } else if (kind == "uniform") {
           d.kind = Distribution::Kind::Uniform;
           if (mean || sd) bad(mean ? "mean" : "sd", "a uniform distribution is given by min and max alone");
@@ -398,8 +409,10 @@ Study load_study(const std::string& path, std::int64_t max_cases) {
       st.seed = static_cast<std::uint64_t>(*seed);
       for (std::size_t q = 0; q < st.parameters.size(); ++q)
         for (int k = 0; k < st.samples; ++k) {
+          // to 12 significant digits: a last-bit difference of log or cos between two machines'
+          // libms then rarely shows (a draw on a rounding boundary still can; docs/studies.md)
           char buf[40];
-          std::snprintf(buf, sizeof buf, "%.17g", draw_value(drawn_from[q], st.seed, static_cast<std::uint64_t>(k), q));
+          std::snprintf(buf, sizeof buf, "%.12g", draw_value(drawn_from[q], st.seed, static_cast<std::uint64_t>(k), q));
           st.parameters[q].values.push_back(buf);
         }
     }
@@ -507,9 +520,20 @@ void check_study(Study& st) {
   // loads written as the scene writes it. The user wrote each case as it is, so values that do not
   // fit together (a pantograph's arrays of different lengths) are refused here too, not left for
   // the case to fail as in a grid, whose combinations nobody wrote one by one.
+  // a Monte Carlo key draws numbers: a float key (an integer or a string key would take a draw
+  // such as 11.5392 in every case)
+  if (st.design == StudyDesign::MonteCarlo)
+    for (const auto& p : st.parameters) {
+      const spec::KeySpec* k = spec::find(spec::normalize(p.key));
+      if (k && k->type != spec::ValueType::Float)
+        problems.push_back({p.loc, p.key,
+                            "is not a number key (design monte_carlo draws floats; vary an integer or string key in "
+                            "a grid or cases study)"});
+    }
   if (whole_cases && problems.empty()) {
     const auto n = static_cast<int>(count_cases(st, kMaxCasesCeiling));
-    std::set<std::string> reported;
+    // each problem once, with the first case that has it and how many more do
+    std::map<std::string, std::pair<std::size_t, int>> seen_problem;
     for (int i = 0; i < n; ++i) {
       check_interrupt();
       const StudyCase c = study_case(st, i);
@@ -526,7 +550,14 @@ void check_study(Study& st) {
         }
       } catch (const SceneError& e) {
         for (const auto& q : e.problems()) {
-          if (!reported.insert(which + q.message).second) continue;
+          // (random draws are nobody's written case: values that do not fit together fail their
+          // case, counted in the report's failure share, as in a grid)
+          if (q.consistency && st.design == StudyDesign::MonteCarlo) continue;
+          const auto [it, fresh] = seen_problem.emplace(q.key + "\n" + q.message, std::make_pair(problems.size(), 0));
+          if (!fresh) {
+            ++it->second.second;
+            continue;
+          }
           SourceLoc at =
               st.design == StudyDesign::Cases ? st.case_locs[static_cast<std::size_t>(i)] : st.parameters[0].loc;
           for (const auto& p : st.parameters)
@@ -535,6 +566,10 @@ void check_study(Study& st) {
         }
       }
     }
+    for (const auto& [text, first] : seen_problem)
+      if (first.second > 0)
+        problems[first.first].message +=
+            " (and " + std::to_string(first.second) + " more case" + (first.second == 1 ? "" : "s") + ")";
   }
   if (!problems.empty()) throw SceneError(problems);
 }
@@ -556,6 +591,8 @@ std::int64_t count_cases(const Study& st, std::int64_t max_cases) {
   for (const auto& p : st.parameters)
     how += (how.empty() ? "" : st.design == StudyDesign::Grid ? " x " : " + ") + std::to_string(p.values.size());
   if (st.design == StudyDesign::OneAtATime) how = "1 + " + how;
+  if (st.design == StudyDesign::Cases) how = "cases listed";
+  if (value_by_value(st.design)) how = "values of each key";
   char total[64];
   if (fits)
     std::snprintf(total, sizeof total, "%llu", static_cast<unsigned long long>(n));
@@ -986,9 +1023,14 @@ double uniform01(std::uint64_t seed, std::uint64_t case_index, std::uint64_t par
 }  // namespace
 
 double draw_value(const Distribution& d, std::uint64_t seed, std::uint64_t case_index, std::uint64_t parameter) {
-  if (d.kind == Distribution::Kind::Uniform) return d.min + (d.max - d.min) * uniform01(seed, case_index, parameter, 0);
+  if (d.kind == Distribution::Kind::Uniform) {
+    const double u = uniform01(seed, case_index, parameter, 0);
+    return d.min * (1 - u) + d.max * u;  // (not min + (max - min) u, which overflows for huge spans)
+  }
+  // (load_study refuses a truncation that keeps less than 1 % of the normal, so 10000 attempts
+  // all fail with a chance below 1e-43: the clamp after them is a guard, not a way out)
   double x = d.mean;
-  for (std::uint64_t attempt = 0; attempt < 1000; ++attempt) {
+  for (std::uint64_t attempt = 0; attempt < 10000; ++attempt) {
     // Box-Muller: two uniforms, one normal
     const double u1 = uniform01(seed, case_index, parameter, 2 * attempt);
     const double u2 = uniform01(seed, case_index, parameter, 2 * attempt + 1);

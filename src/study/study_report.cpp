@@ -369,9 +369,14 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
   };
   for (int i = 0; i < st.pantographs && drawn; ++i) {
     const std::string pre = "p" + std::to_string(i) + "_", who = who_of(i);
-    // the percentile table
+    // the percentile table (of the cases that ran: a case that failed has no statistics, and if
+    // failing depends on the draws the percentiles lean away from it, so the count is said)
+    spread_html << "<h3>" << html_escape(who) << "</h3>";
+    if (failed > 0)
+      spread_html << "<p>" << failed << " of " << rows.size()
+                  << " cases failed to run and are not in these statistics (see the case table).</p>";
     spread_html
-        << "<h3>" << html_escape(who) << "</h3><table><tr><th>statistic</th><th>cases</th><th>mean</th>"
+        << "<table><tr><th>statistic</th><th>cases</th><th>mean</th>"
         << "<th>5th percentile</th><th>median</th><th>95th percentile</th><th>least</th><th>largest</th></tr>\n";
     for (const auto& [name, label] : spread_stats) {
       std::vector<double> v = values_of(pre + name);
@@ -442,14 +447,17 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
     int judged = 0, failed_cases = 0;
     for (const auto& r : rows) {
       if (!r.ok) continue;
-      ++judged;
       const std::string word = cell(r, col.of(pre + "quality"));
+      judged += word == "pass" || word == "fail" ? 1 : 0;
       failed_cases += word == "fail" ? 1 : 0;
       std::istringstream ids(cell(r, col.of(pre + "failed_checks")));
       for (std::string id; ids >> id;) ++failing[id];
     }
-    spread_html << "<p>Verdict: " << failed_cases << " of " << judged << " cases fail ("
-                << fmt(judged ? 100.0 * failed_cases / judged : 0.0, 3) << " %).</p>";
+    if (judged > 0)
+      spread_html << "<p>Verdict: " << failed_cases << " of the " << judged << " judged cases fail ("
+                  << fmt(100.0 * failed_cases / judged, 3) << " %).</p>";
+    else
+      spread_html << "<p>Verdict: no case was judged (no check of the criteria set applies, or no case ran).</p>";
     if (!failing.empty()) {
       spread_html << "<table><tr><th>check</th><th>cases failing</th><th>share</th></tr>\n";
       for (const auto& [id, n] : failing)

@@ -157,6 +157,16 @@ TEST_CASE("sweep: zip varies keys together value by value; unequal value counts 
   CHECK_FALSE(fs::exists(dir + "/out"));
   r = run_cli("sweep " + en_scene() + " --zip --one-at-a-time --vary 'run.speed_kmh=[200]' --check");
   CHECK(r.code != 0);  // one design at a time
+  // a varied string is written with its escapes, so that its case reads it back
+  r = run_cli("sweep " + en_scene() + " --vary 'pantograph[0].name=[\"A\\\"B\", \"C\\\\D\"]' --check");
+  REQUIRE(r.code == 0);
+  CHECK(r.out.find("--set 'pantograph[0].name=\"A\\\"B\"'") != std::string::npos);
+  CHECK(r.out.find("--set 'pantograph[0].name=\"C\\\\D\"'") != std::string::npos);
+  // the design options choose between grid, one at a time and zip only
+  r = run_cli("sweep '" + std::string(WIREWAVE_SOURCE_DIR) +
+              "/scenes/studies/pantograph_cases.study.toml' --zip --check");
+  CHECK(r.code == 2);
+  CHECK(r.err.find("--zip: error: design: the study file gives design = \"cases\"") != std::string::npos);
 }
 
 TEST_CASE("sweep: design cases swaps a whole pantograph per case; shards merge; bad cases are located", "[slow]") {
@@ -348,6 +358,24 @@ TEST_CASE("sweep: monte_carlo cases are drawn from the seed, rerun alike on any 
         std::string::npos);
   CHECK(refused.err.find(bad + ":15:6: error: random[1].sd:") != std::string::npos);
   CHECK_FALSE(fs::exists(dir + "/bad"));
+  // an integer key, a truncation keeping almost nothing, --vary on a Monte Carlo study
+  std::ofstream(bad) << "schema_version = 1\nscene = " << en_scene()
+                     << "\ndesign = \"monte_carlo\"\nsamples = 4\nseed = 1\n\n[[random]]\nkey = "
+                        "\"catenary.span_count\"\ndistribution = \"uniform\"\nmin = 8.0\nmax = 12.0\n\n[[random]]\n"
+                        "key = \"pantograph[0].static_force_N\"\ndistribution = \"normal\"\nmean = 120.0\nsd = 5.0\n"
+                        "min = 119.999\nmax = 120.001\n";
+  const auto narrow = run_cli("sweep '" + bad + "' --check");
+  CHECK(narrow.code == 2);
+  CHECK(narrow.err.find("random[1].max: the truncation [min, max] keeps") != std::string::npos);
+  std::ofstream(bad) << "schema_version = 1\nscene = " << en_scene()
+                     << "\ndesign = \"monte_carlo\"\nsamples = 4\nseed = 1\n\n[[random]]\nkey = "
+                        "\"catenary.span_count\"\ndistribution = \"uniform\"\nmin = 8.0\nmax = 12.0\n";
+  const auto integer = run_cli("sweep '" + bad + "' --check");
+  CHECK(integer.code == 2);
+  CHECK(integer.err.find(bad + ":8:7: error: catenary.span_count: is not a number key") != std::string::npos);
+  const auto vary = run_cli("sweep '" + study + "' --vary 'run.speed_kmh=[1, 2, 3, 4, 5, 6]' --check");
+  CHECK(vary.code == 2);
+  CHECK(vary.err.find("--vary cannot add to them") != std::string::npos);
 }
 
 TEST_CASE("sweep: a wrong varied key or value stops the study before anything runs, located like scene errors") {

@@ -58,8 +58,8 @@ void x_grid(cairo_t* cr, const Ticks& t, Px px_of, double top, double bottom, do
 
 // dashed vertical lines at the marks (window ends, Fm +/- 3 sd, a base value)
 template <typename Px>
-void dashed_marks(cairo_t* cr, const std::vector<double>& marks, Px px_of, double top, double bottom, double font,
-                  const std::vector<std::string>& labels = {}) {
+void dashed_marks(cairo_t* cr, const std::vector<double>& marks, Px px_of, double top, double bottom, double right,
+                  double font, const std::vector<std::string>& labels = {}) {
   const double dash[] = {font / 2, font / 3};
   cairo_set_source_rgb(cr, 0.45, 0.45, 0.45);
   cairo_set_line_width(cr, 1.0);
@@ -70,11 +70,19 @@ void dashed_marks(cairo_t* cr, const std::vector<double>& marks, Px px_of, doubl
     cairo_stroke(cr);
   }
   cairo_set_dash(cr, nullptr, 0, 0);
-  // labels just right of the line, at the top of the plot area
+  // labels just right of the line, at the top of the plot area; left of it where the plot's
+  // right edge would cut the label off
   cairo_set_font_size(cr, font * 0.85);
   cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
-  for (std::size_t i = 0; i < marks.size() && i < labels.size(); ++i)
-    text(cr, labels[i], std::round(px_of(marks[i])) + 0.3 * font, top + 0.3 * font, 0.0, 0.0);
+  for (std::size_t i = 0; i < marks.size() && i < labels.size(); ++i) {
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, labels[i].c_str(), &e);
+    const double x = std::round(px_of(marks[i]));
+    if (x + 0.3 * font + e.x_advance <= right)
+      text(cr, labels[i], x + 0.3 * font, top + 0.3 * font, 0.0, 0.0);
+    else
+      text(cr, labels[i], x - 0.3 * font, top + 0.3 * font, 1.0, 0.0);
+  }
   cairo_set_font_size(cr, font);
 }
 
@@ -173,7 +181,7 @@ void draw_tornado(const Figure& f, cairo_t* cr) {
     text(cr, s.label, l.left - 0.6 * font, y, 1.0, 0.5);
   }
   dashed_marks(
-      cr, f.marks_x, [&](double v) { return l.px(v); }, l.top, l.bottom, font);
+      cr, f.marks_x, [&](double v) { return l.px(v); }, l.top, l.bottom, l.right, font);
 }
 
 void draw(const Figure& f, cairo_t* cr) {
@@ -214,7 +222,7 @@ void draw(const Figure& f, cairo_t* cr) {
   cairo_rectangle(cr, l.left, l.top, l.right - l.left, l.bottom - l.top);
   cairo_clip(cr);
   dashed_marks(
-      cr, f.marks_x, [&](double v) { return l.px_x(v); }, l.top, l.bottom, font, f.mark_labels);
+      cr, f.marks_x, [&](double v) { return l.px_x(v); }, l.top, l.bottom, l.right, font, f.mark_labels);
   int next = 0;
   std::vector<unsigned> colors;
   for (const auto& s : f.series) {

@@ -56,6 +56,14 @@ struct SupportDesc {
   double messenger_support_stiffness_N_m = 5.0e5;  ///< vertical spring on the messenger [N/m]
 };
 
+/// Hard spots on the contact wire: section insulators, splices, clamps, registration fittings,
+/// each a point mass and optionally a vertical spring to ground at a position along the line.
+struct HardSpotsDesc {
+  std::vector<double> positions_m;      ///< along the line, strictly increasing [m]
+  std::vector<double> masses_kg;        ///< one per position [kg]
+  std::vector<double> stiffnesses_N_m;  ///< empty (none), or one per position [N/m]
+};
+
 /// The overhead line.
 struct CatenaryDesc {
   CatenaryKind kind = CatenaryKind::Simple;
@@ -68,6 +76,7 @@ struct CatenaryDesc {
   WireDesc stitch_wire;     ///< only for stitched
   DropperDesc droppers;     ///< unused for single_wire
   SupportDesc supports;
+  HardSpotsDesc hard_spots;            ///< none by default
   SupplyKind supply = SupplyKind::Ac;  ///< electrification (chooses the default criteria set)
   double rayleigh_alpha_1_s = 0.0;     ///< C = alpha M + beta K [1/s]
   double rayleigh_beta_s = 0.0;        ///< [s]

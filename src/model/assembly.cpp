@@ -7,6 +7,11 @@
 
 namespace wirewave {
 
+std::array<double, 4> hermite(double s, double h) {
+  const double t = s / h, t2 = t * t, t3 = t2 * t;
+  return {1 - 3 * t2 + 2 * t3, h * (t - 2 * t2 + t3), 3 * t2 - 2 * t3, h * (t3 - t2)};
+}
+
 namespace {
 // tensioned Euler-Bernoulli beam element (w1, t1, w2, t2): bending EI plus geometric T stiffness
 Eigen::Matrix4d beam_stiffness(double EI, double T, double h) {
@@ -43,6 +48,26 @@ void for_each_element(const SceneDesc& s, const CatenaryTopology& t, bool contac
     if (upper && t.stitch_of[i] >= 0 && t.stitch_of[i] == t.stitch_of[i + 1])
       f(i, ElementDofs{t.stitch_end[i] ? MW_W : SW_W, SW_T, t.stitch_end[i + 1] ? MW_W : SW_W, SW_T}, c.stitch_wire);
   }
+}
+
+// a point of the contact wire at x along the line: its element, and the element's Hermite shape
+// functions there (w_i, theta_i, w_j, theta_j), so that a point mass or spring enters the element
+// matrices as m N N^T or k N N^T and a point load as F N, wherever it sits between the stations
+struct WirePoint {
+  int element = 0;
+  Eigen::Vector4d n;
+};
+
+WirePoint contact_wire_point(const CatenaryTopology& t, double x) {
+  const auto& xs = t.mesh.x_m;
+  const int last = static_cast<int>(xs.size()) - 2;
+  const int i = std::clamp(static_cast<int>(std::upper_bound(xs.begin(), xs.end(), x) - xs.begin()) - 1, 0, last);
+  const double x0 = xs[static_cast<std::size_t>(i)], h = xs[static_cast<std::size_t>(i) + 1] - x0;
+  const auto n = hermite(std::clamp(x - x0, 0.0, h), h);
+  WirePoint p;
+  p.element = i;
+  p.n << n[0], n[1], n[2], n[3];
+  return p;
 }
 
 void add_element(const CatenaryTopology& t, const EntrySink& sink, int i, const ElementDofs& d,
@@ -118,6 +143,13 @@ void assemble_stiffness(const SceneDesc& s, const CatenaryTopology& t, const Sti
       if (c.kind != CatenaryKind::SingleWire)
         add_spring(t, sink, st, MW_W, -1, c.supports.messenger_support_stiffness_N_m);
     }
+  // hard spots' springs to ground, where their points are
+  if (parts.supports)
+    for (std::size_t j = 0; j < c.hard_spots.stiffnesses_N_m.size(); ++j) {
+      const WirePoint p = contact_wire_point(t, c.hard_spots.positions_m[j]);
+      add_element(t, sink, p.element, ElementDofs{CW_W, CW_T, CW_W, CW_T},
+                  c.hard_spots.stiffnesses_N_m[j] * p.n * p.n.transpose());
+    }
 }
 
 void assemble_mass(const SceneDesc& s, const CatenaryTopology& t, const EntrySink& sink) {
@@ -137,6 +169,12 @@ void assemble_mass(const SceneDesc& s, const CatenaryTopology& t, const EntrySin
   }
   for (std::size_t j = 1; j + 1 < t.mesh.support_station.size(); ++j)
     point(t.mesh.support_station[j], CW_W, c.supports.steady_arm_mass_kg);
+  // hard spots: point masses on the contact wire, where their points are
+  for (std::size_t j = 0; j < c.hard_spots.masses_kg.size(); ++j) {
+    const WirePoint p = contact_wire_point(t, c.hard_spots.positions_m[j]);
+    add_element(t, sink, p.element, ElementDofs{CW_W, CW_T, CW_W, CW_T},
+                c.hard_spots.masses_kg[j] * p.n * p.n.transpose());
+  }
 }
 
 std::vector<std::array<double, kLocalDofs>> assemble_gravity(const SceneDesc& s, const CatenaryTopology& t) {
@@ -158,6 +196,16 @@ std::vector<std::array<double, kLocalDofs>> assemble_gravity(const SceneDesc& s,
   }
   for (std::size_t j = 1; j + 1 < t.mesh.support_station.size(); ++j)
     f[t.mesh.support_station[j]][CW_W] -= c.supports.steady_arm_mass_kg * kGravity;
+  // hard spots' weights, as consistent loads of their points
+  for (std::size_t j = 0; j < c.hard_spots.masses_kg.size(); ++j) {
+    const WirePoint p = contact_wire_point(t, c.hard_spots.positions_m[j]);
+    const Eigen::Vector4d load = -c.hard_spots.masses_kg[j] * kGravity * p.n;
+    const auto i = static_cast<std::size_t>(p.element);
+    f[i][CW_W] += load(0);
+    f[i][CW_T] += load(1);
+    f[i + 1][CW_W] += load(2);
+    f[i + 1][CW_T] += load(3);
+  }
   return f;
 }
 

@@ -14,6 +14,10 @@ namespace wirewave {
 enum LocalDof { CW_W = 0, CW_T = 1, MW_W = 2, MW_T = 3, SW_W = 4, SW_T = 5 };
 inline constexpr int kLocalDofs = 6;
 
+/// The cubic Hermite shape functions (w_i, theta_i, w_j, theta_j) of an element of length h at
+/// local coordinate s in [0, h]: the one interpolation of the wires (contact points, hard spots).
+std::array<double, 4> hermite(double s, double h);
+
 /// Which unknowns exist where, and how the stitch wires hang.
 struct CatenaryTopology {
   Mesh mesh;

@@ -16,12 +16,6 @@ namespace wirewave {
 namespace {
 using Triplets = std::vector<Eigen::Triplet<double>>;
 
-// the Hermite shape functions on an element of length h at local coordinate s in [0, h]
-std::array<double, 4> hermite(double s, double h) {
-  const double t = s / h, t2 = t * t, t3 = t2 * t;
-  return {1 - 3 * t2 + 2 * t3, h * (t - 2 * t2 + t3), 3 * t2 - 2 * t3, h * (t3 - t2)};
-}
-
 // solve K z = f for the free unknowns with some unknowns prescribed; returns z and the reactions
 // R = K z - f at the prescribed ones (the force the prescription applies)
 struct Constrained {

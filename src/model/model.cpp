@@ -2,6 +2,7 @@
 // that need more than the scene (stability of the explicit step, low-pass below Nyquist).
 #include "wirewave/model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -82,6 +83,10 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
     problems.push_back(
         {location_of(scene, "run.integrator"), "run.integrator",
          "the string_modal model follows the paper: it runs with \"central_difference\" (eq. (13)) only"});
+  if (string && !scene.catenary.hard_spots.positions_m.empty())
+    problems.push_back({location_of(scene, "catenary.hard_spots.positions_m"), "catenary.hard_spots.positions_m",
+                        "the string_modal model is the paper's taut string with its droppers and has no hard spots "
+                        "(run them with \"fe\", or \"stiffness\" for their springs)"});
   if (fe && m.integrator_ != IntegratorKind::Newmark)
     problems.push_back({location_of(scene, "run.integrator"), "run.integrator",
                         "the fe model is implicit: it runs with \"newmark\" (average acceleration) only"});
@@ -122,6 +127,16 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
                             " per period distort the contact force (run.time_step_s <= " +
                             fmt(period_s / (2 * kMinStepsPerContactPeriod)) + " s would not)");
   }
+
+  // stiffness: the quasi-static line has no inertia and is the design's static line, so hard spots
+  // act by their springs alone
+  if (kind == ModelKind::Stiffness &&
+      std::any_of(scene.catenary.hard_spots.masses_kg.begin(), scene.catenary.hard_spots.masses_kg.end(),
+                  [](double mass) { return mass > 0; }))
+    m.warnings_.push_back(
+        "catenary.hard_spots.masses_kg: the stiffness model is quasi-static (no inertia, the design's static "
+        "line), so the hard spots' masses have no effect there, only their springs (run with \"fe\" for the "
+        "masses)");
 
   // fe: a step coarser than the converged one runs, but its statistics are not converged
   if (fe && m.time_step_s_ > kFeConvergedStepS * (1 + 1e-9))

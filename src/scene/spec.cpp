@@ -318,6 +318,32 @@ std::vector<KeySpec> build_table() {
                   .def(num(0.0))
                   .gated("catenary.kind", wired, false));
 
+  // hard spots on the contact wire
+  t.push_back(Key(make("catenary.hard_spots.positions_m", T::FloatArray, "m",
+                       "Hard spots on the contact wire (section insulators, splices, clamps): their positions "
+                       "along the line, strictly increasing, inside the line. fe and stiffness; string_modal refuses "
+                       "them.",
+                       set_array(FIELD(s.catenary.hard_spots.positions_m))))
+                  .range(0.0, kInf)
+                  .min_size(0)
+                  .max_size(10000)
+                  .def(arr({})));
+  t.push_back(Key(make("catenary.hard_spots.masses_kg", T::FloatArray, "kg",
+                       "The point mass of each hard spot, one per position (fe, whose form-finding carries its weight "
+                       "by the droppers; the quasi-static stiffness model has no inertia and ignores it).",
+                       set_array(FIELD(s.catenary.hard_spots.masses_kg))))
+                  .range(0.0, 1000.0)
+                  .min_size(0)
+                  .max_size(10000)
+                  .def(arr({})));
+  t.push_back(Key(make("catenary.hard_spots.stiffnesses_N_m", T::FloatArray, "N/m",
+                       "A vertical spring to ground at each hard spot, one per position, or none (empty).",
+                       set_array(FIELD(s.catenary.hard_spots.stiffnesses_N_m))))
+                  .range(0.0, 1e9)
+                  .min_size(0)
+                  .max_size(10000)
+                  .def(arr({})));
+
   // supports
   t.push_back(Key(make("catenary.supports.steady_arm_mass_kg", T::Float, "kg",
                        "Steady-arm mass on the contact wire at each interior support.",

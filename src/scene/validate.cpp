@@ -58,6 +58,34 @@ void cross_check(SceneDesc& s, std::vector<SceneProblem>& problems) {
                                                    " is followed by " + fmt(p[first_unsorted]) + more(unsorted) + ")");
   }
 
+  // hard spots: on the line (not on its anchored ends), strictly increasing, a mass for each and
+  // a spring for each or none
+  {
+    const HardSpotsDesc& h = c.hard_spots;
+    for (std::size_t i = 0; i < h.positions_m.size(); ++i) {
+      if (h.positions_m[i] <= 0 || h.positions_m[i] >= line) {
+        problem("catenary.hard_spots.positions_m", "the hard spot at " + fmt(h.positions_m[i]) +
+                                                       " m is off the line (each must be > 0 and < the line's " +
+                                                       fmt(line) + " m)");
+        break;
+      }
+      if (i > 0 && h.positions_m[i] <= h.positions_m[i - 1]) {
+        problem("catenary.hard_spots.positions_m", "positions must be strictly increasing (" +
+                                                       fmt(h.positions_m[i - 1]) + " is followed by " +
+                                                       fmt(h.positions_m[i]) + ")");
+        break;
+      }
+    }
+    if (h.masses_kg.size() != h.positions_m.size())
+      problem("catenary.hard_spots.masses_kg", std::to_string(h.masses_kg.size()) + " masses for " +
+                                                   std::to_string(h.positions_m.size()) +
+                                                   " positions (give one mass per hard spot)");
+    if (!h.stiffnesses_N_m.empty() && h.stiffnesses_N_m.size() != h.positions_m.size())
+      problem("catenary.hard_spots.stiffnesses_N_m", std::to_string(h.stiffnesses_N_m.size()) + " springs for " +
+                                                         std::to_string(h.positions_m.size()) +
+                                                         " positions (give one per hard spot, or none)");
+  }
+
   // stitch wire: shorter than a span, carries at least one dropper, ends away from droppers
   if (c.kind == CatenaryKind::Stitched) {
     const double half = c.stitch_wire.length_m / 2;

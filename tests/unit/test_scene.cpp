@@ -50,6 +50,10 @@ clamp_width_m = 0.07
 steady_arm_mass_kg = 1.11
 steady_arm_stiffness_N_m = 2777.0
 messenger_support_stiffness_N_m = 444444.0
+[catenary.hard_spots]
+positions_m = [77.5]
+masses_kg = [2.22]
+stiffnesses_N_m = [3333.0]
 [catenary.damping]
 rayleigh_alpha_1_s = 0.0222
 rayleigh_beta_s = 2.2e-4
@@ -150,6 +154,12 @@ TEST_CASE("every scene key, set to a distinctive value, reaches the model") {
       {"catenary.droppers.contact_clamp_mass_kg", [&] { return near(c.droppers.contact_clamp_mass_kg, 0.171); }},
       {"catenary.droppers.messenger_clamp_mass_kg", [&] { return near(c.droppers.messenger_clamp_mass_kg, 0.191); }},
       {"catenary.supports.steady_arm_mass_kg", [&] { return near(c.supports.steady_arm_mass_kg, 1.11); }},
+      {"catenary.hard_spots.positions_m",
+       [&] { return c.hard_spots.positions_m.size() == 1 && near(c.hard_spots.positions_m[0], 77.5); }},
+      {"catenary.hard_spots.masses_kg",
+       [&] { return c.hard_spots.masses_kg.size() == 1 && near(c.hard_spots.masses_kg[0], 2.22); }},
+      {"catenary.hard_spots.stiffnesses_N_m",
+       [&] { return c.hard_spots.stiffnesses_N_m.size() == 1 && near(c.hard_spots.stiffnesses_N_m[0], 3333.0); }},
       {"catenary.supports.steady_arm_stiffness_N_m", [&] { return near(c.supports.steady_arm_stiffness_N_m, 2777.0); }},
       {"catenary.supports.messenger_support_stiffness_N_m",
        [&] { return near(c.supports.messenger_support_stiffness_N_m, 444444.0); }},

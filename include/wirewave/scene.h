@@ -64,6 +64,20 @@ struct HardSpotsDesc {
   std::vector<double> stiffnesses_N_m;  ///< empty (none), or one per position [N/m]
 };
 
+/// Worn stretches of the contact wire. Each keeps a share of its cross-section, so its mass per
+/// length scales with that share and its bending stiffness with the share squared ([A]: the
+/// section keeps its shape); its tension is unchanged (the tensioning device holds it).
+struct WearDesc {
+  std::vector<double> starts_m, ends_m;   ///< along the line, in order, not overlapping [m]
+  std::vector<double> section_fractions;  ///< the share of the cross-section left, (0, 1]
+  /// The share left at x: the stretch's that holds x, else 1.
+  double fraction_at(double x_m) const {
+    for (std::size_t i = 0; i < starts_m.size() && i < ends_m.size() && i < section_fractions.size(); ++i)
+      if (x_m >= starts_m[i] && x_m <= ends_m[i]) return section_fractions[i];
+    return 1.0;
+  }
+};
+
 /// The overhead line.
 struct CatenaryDesc {
   CatenaryKind kind = CatenaryKind::Simple;
@@ -77,6 +91,7 @@ struct CatenaryDesc {
   DropperDesc droppers;     ///< unused for single_wire
   SupportDesc supports;
   HardSpotsDesc hard_spots;            ///< none by default
+  WearDesc wear;                       ///< none by default
   SupplyKind supply = SupplyKind::Ac;  ///< electrification (chooses the default criteria set)
   double rayleigh_alpha_1_s = 0.0;     ///< C = alpha M + beta K [1/s]
   double rayleigh_beta_s = 0.0;        ///< [s]

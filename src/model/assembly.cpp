@@ -43,7 +43,20 @@ void for_each_element(const SceneDesc& s, const CatenaryTopology& t, bool contac
   const bool wired = c.kind != CatenaryKind::SingleWire;
   const int n = static_cast<int>(t.mesh.x_m.size());
   for (int i = 0; i + 1 < n; ++i) {
-    if (contact) f(i, ElementDofs{CW_W, CW_T, CW_W, CW_T}, c.contact_wire);
+    // the contact wire as worn where the element's middle lies (mass with the section's share,
+    // bending stiffness with its square, tension unchanged)
+    if (contact) {
+      const auto at = static_cast<std::size_t>(i);
+      const double share = c.wear.fraction_at(0.5 * (t.mesh.x_m[at] + t.mesh.x_m[at + 1]));
+      if (share == 1.0) {
+        f(i, ElementDofs{CW_W, CW_T, CW_W, CW_T}, c.contact_wire);
+      } else {
+        WireDesc worn = c.contact_wire;
+        worn.mass_per_length_kg_m *= share;
+        worn.bending_stiffness_Nm2 *= share * share;
+        f(i, ElementDofs{CW_W, CW_T, CW_W, CW_T}, worn);
+      }
+    }
     if (upper && wired) f(i, ElementDofs{MW_W, MW_T, MW_W, MW_T}, c.messenger_wire);
     if (upper && t.stitch_of[i] >= 0 && t.stitch_of[i] == t.stitch_of[i + 1])
       f(i, ElementDofs{t.stitch_end[i] ? MW_W : SW_W, SW_T, t.stitch_end[i + 1] ? MW_W : SW_W, SW_T}, c.stitch_wire);

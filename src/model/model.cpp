@@ -87,6 +87,10 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
     problems.push_back({location_of(scene, "catenary.hard_spots.positions_m"), "catenary.hard_spots.positions_m",
                         "the string_modal model is the paper's taut string with its droppers and has no hard spots "
                         "(run them with \"fe\", or \"stiffness\" for their springs)"});
+  if (string && !scene.catenary.wear.starts_m.empty())
+    problems.push_back({location_of(scene, "catenary.wear.starts_m"), "catenary.wear.starts_m",
+                        "the string_modal model's contact wire is one uniform taut string and has no worn stretches "
+                        "(run them with \"fe\", or \"stiffness\" for their bending stiffness)"});
   if (fe && m.integrator_ != IntegratorKind::Newmark)
     problems.push_back({location_of(scene, "run.integrator"), "run.integrator",
                         "the fe model is implicit: it runs with \"newmark\" (average acceleration) only"});
@@ -137,6 +141,11 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
         "catenary.hard_spots.masses_kg: the stiffness model is quasi-static (no inertia, the design's static "
         "line), so the hard spots' masses have no effect there, only their springs (run with \"fe\" for the "
         "masses)");
+
+  if (kind == ModelKind::Stiffness && !scene.catenary.wear.starts_m.empty())
+    m.warnings_.push_back(
+        "catenary.wear: the stiffness model is quasi-static (no wire mass), so a worn stretch acts there by its "
+        "lower bending stiffness alone (run with \"fe\" for its lighter wire)");
 
   // fe: a step coarser than the converged one runs, but its statistics are not converged
   if (fe && m.time_step_s_ > kFeConvergedStepS * (1 + 1e-9))

@@ -344,6 +344,31 @@ std::vector<KeySpec> build_table() {
                   .max_size(10000)
                   .def(arr({})));
 
+  // worn stretches of the contact wire
+  t.push_back(Key(make("catenary.wear.starts_m", T::FloatArray, "m",
+                       "Worn stretches of the contact wire: where each begins along the line, in order, not "
+                       "overlapping. fe and stiffness; string_modal refuses them.",
+                       set_array(FIELD(s.catenary.wear.starts_m))))
+                  .range(0.0, kInf)
+                  .min_size(0)
+                  .max_size(10000)
+                  .def(arr({})));
+  t.push_back(Key(make("catenary.wear.ends_m", T::FloatArray, "m", "Where each worn stretch ends, one per start.",
+                       set_array(FIELD(s.catenary.wear.ends_m))))
+                  .range(0.0, kInf)
+                  .min_size(0)
+                  .max_size(10000)
+                  .def(arr({})));
+  t.push_back(Key(make("catenary.wear.section_fractions", T::FloatArray, "",
+                       "The share of the contact wire's cross-section left in each worn stretch: its mass per "
+                       "length scales with it and its bending stiffness with its square [A]; the tension is "
+                       "unchanged. Elements whose middle lies in a stretch take its share.",
+                       set_array(FIELD(s.catenary.wear.section_fractions))))
+                  .range(0.0, 1.0, true)
+                  .min_size(0)
+                  .max_size(10000)
+                  .def(arr({})));
+
   // supports
   t.push_back(Key(make("catenary.supports.steady_arm_mass_kg", T::Float, "kg",
                        "Steady-arm mass on the contact wire at each interior support.",

@@ -86,6 +86,31 @@ void cross_check(SceneDesc& s, std::vector<SceneProblem>& problems) {
                                                          " positions (give one per hard spot, or none)");
   }
 
+  // worn stretches: on the line, each ending after it starts, in order and apart, a share each
+  {
+    const WearDesc& w = c.wear;
+    if (w.ends_m.size() != w.starts_m.size())
+      problem("catenary.wear.ends_m", std::to_string(w.ends_m.size()) + " ends for " +
+                                          std::to_string(w.starts_m.size()) + " starts (give one end per start)");
+    if (w.section_fractions.size() != w.starts_m.size())
+      problem("catenary.wear.section_fractions", std::to_string(w.section_fractions.size()) + " shares for " +
+                                                     std::to_string(w.starts_m.size()) +
+                                                     " worn stretches (give one per stretch)");
+    for (std::size_t i = 0; i < std::min(w.starts_m.size(), w.ends_m.size()); ++i) {
+      if (w.starts_m[i] >= w.ends_m[i] || w.ends_m[i] > line) {
+        problem("catenary.wear.ends_m", "the worn stretch from " + fmt(w.starts_m[i]) + " to " + fmt(w.ends_m[i]) +
+                                            " m is not a stretch of the line (start < end <= " + fmt(line) + " m)");
+        break;
+      }
+      if (i > 0 && w.starts_m[i] < w.ends_m[i - 1]) {
+        problem("catenary.wear.starts_m", "worn stretches must be in order and apart (" + fmt(w.starts_m[i]) +
+                                              " m starts before the stretch before it ends, at " +
+                                              fmt(w.ends_m[i - 1]) + " m)");
+        break;
+      }
+    }
+  }
+
   // stitch wire: shorter than a span, carries at least one dropper, ends away from droppers
   if (c.kind == CatenaryKind::Stitched) {
     const double half = c.stitch_wire.length_m / 2;

@@ -54,6 +54,10 @@ messenger_support_stiffness_N_m = 444444.0
 positions_m = [77.5]
 masses_kg = [2.22]
 stiffnesses_N_m = [3333.0]
+[catenary.wear]
+starts_m = [130.0]
+ends_m = [140.5]
+section_fractions = [0.85]
 [catenary.damping]
 rayleigh_alpha_1_s = 0.0222
 rayleigh_beta_s = 2.2e-4
@@ -154,6 +158,9 @@ TEST_CASE("every scene key, set to a distinctive value, reaches the model") {
       {"catenary.droppers.contact_clamp_mass_kg", [&] { return near(c.droppers.contact_clamp_mass_kg, 0.171); }},
       {"catenary.droppers.messenger_clamp_mass_kg", [&] { return near(c.droppers.messenger_clamp_mass_kg, 0.191); }},
       {"catenary.supports.steady_arm_mass_kg", [&] { return near(c.supports.steady_arm_mass_kg, 1.11); }},
+      {"catenary.wear.starts_m", [&] { return c.wear.starts_m.size() == 1 && near(c.wear.starts_m[0], 130.0); }},
+      {"catenary.wear.ends_m", [&] { return c.wear.ends_m.size() == 1 && near(c.wear.ends_m[0], 140.5); }},
+      {"catenary.wear.section_fractions", [&] { return near(c.wear.fraction_at(135.0), 0.85); }},
       {"catenary.hard_spots.positions_m",
        [&] { return c.hard_spots.positions_m.size() == 1 && near(c.hard_spots.positions_m[0], 77.5); }},
       {"catenary.hard_spots.masses_kg",

@@ -1,5 +1,6 @@
-// Hard spots on the contact wire (issue 16): point masses and springs to ground at given
-// positions, checked against what holds independently of their code path.
+// Irregularities of the line as built (issue 16): hard spots on the contact wire (point masses and
+// springs to ground) and worn stretches, checked against what holds independently of their code
+// path.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <string>
@@ -18,6 +19,13 @@ SceneDesc scene_with(const std::vector<std::string>& sets) {
   std::vector<Override> o;
   for (const auto& s : sets) o.push_back(parse_override(s));
   return load_scene(kScene, o);
+}
+
+// the scene with the window widened to spans 2-6 (120-420 m), to see a span far from a change
+SceneDesc windowed(std::vector<std::string> sets) {
+  sets.push_back("analysis.window_start_m=120.0");
+  sets.push_back("analysis.window_end_m=420.0");
+  return scene_with(sets);
 }
 
 const SpanMetrics& span(const wwtest::SimRun& r, int index) {
@@ -65,14 +73,9 @@ TEST_CASE("hard spots: a point mass raises the force variation in its span, not 
   // 122 m/s against 69 m/s) and come back from the mass, so the span before it feels it too (span
   // 4: +1.1 N, against +4.6 N in span 5, measured); two spans before, the head is 150-210 m from
   // the mass and the line as it was: under a tenth of span 5's change
-  const std::vector<std::string> window = {"analysis.window_start_m=120.0", "analysis.window_end_m=420.0"};
-  auto with = [&](std::vector<std::string> sets) {
-    sets.insert(sets.end(), window.begin(), window.end());
-    return scene_with(sets);
-  };
-  const auto plain = wwtest::run_scene(with({}));
+  const auto plain = wwtest::run_scene(windowed({}));
   const auto heavy =
-      wwtest::run_scene(with({"catenary.hard_spots.positions_m=[330.0]", "catenary.hard_spots.masses_kg=[10.0]"}));
+      wwtest::run_scene(windowed({"catenary.hard_spots.positions_m=[330.0]", "catenary.hard_spots.masses_kg=[10.0]"}));
   auto change = [&](int s) { return span(heavy, s).std_force_N - span(plain, s).std_force_N; };
   INFO("sd change per span 2..6: " << change(2) << ", " << change(3) << ", " << change(4) << ", " << change(5) << ", "
                                    << change(6) << " N");
@@ -115,4 +118,61 @@ TEST_CASE("hard spots: off the line, unsorted, a mass missing, or string_modal: 
                       "--set 'run.model=\"stiffness\"'");
   CHECK(r.code == 0);
   CHECK((r.out + r.err).find("the hard spots' masses have no effect there") != std::string::npos);
+}
+
+TEST_CASE("wear: a share of 1 changes nothing; the whole wire worn to half is the wire of half the mass", "[slow]") {
+  const auto plain = wwtest::run_scene(scene_with({}));
+  const auto unworn = wwtest::run_scene(scene_with(
+      {"catenary.wear.starts_m=[100.0]", "catenary.wear.ends_m=[200.0]", "catenary.wear.section_fractions=[1.0]"}));
+  CHECK(unworn.rec.pantographs[0].contact_force_N == plain.rec.pantographs[0].contact_force_N);
+  // worn to half its section over the whole line: mass 1.35 -> 0.675 kg/m, EI 195 -> 48.75 N m^2
+  // (halving and quartering are exact in binary, so both scenes hold the same doubles), tension
+  // unchanged: the same run as a scene with that wire, sample for sample
+  const auto worn = wwtest::run_scene(scene_with(
+      {"catenary.wear.starts_m=[0.0]", "catenary.wear.ends_m=[600.0]", "catenary.wear.section_fractions=[0.5]"}));
+  const auto light = wwtest::run_scene(scene_with(
+      {"catenary.contact_wire.mass_per_length_kg_m=0.675", "catenary.contact_wire.bending_stiffness_Nm2=48.75"}));
+  CHECK(worn.rec.pantographs[0].contact_force_N == light.rec.pantographs[0].contact_force_N);
+  CHECK(worn.rec.pantographs[0].contact_force_N != plain.rec.pantographs[0].contact_force_N);
+}
+
+TEST_CASE("wear: a worn stretch changes the force where it is, not two spans before (fe)", "[slow]") {
+  // span 5 (300-360 m) worn to 70 % of its section, the window spans 2-6 as for the hard spot;
+  // measured: sd -5.17 N in span 5 (a lighter wire), +0.16 N in span 4, 6e-12 N in span 2
+  const auto plain = wwtest::run_scene(windowed({}));
+  const auto worn = wwtest::run_scene(windowed(
+      {"catenary.wear.starts_m=[300.0]", "catenary.wear.ends_m=[360.0]", "catenary.wear.section_fractions=[0.7]"}));
+  auto change = [&](int s) { return span(worn, s).std_force_N - span(plain, s).std_force_N; };
+  auto mean_change = [&](int s) { return span(worn, s).mean_force_N - span(plain, s).mean_force_N; };
+  INFO("sd change per span 2..6: " << change(2) << ", " << change(3) << ", " << change(4) << ", " << change(5) << ", "
+                                   << change(6) << " N; Fm change in span 5: " << mean_change(5) << " N");
+  CHECK(std::abs(change(5)) > 0.2);
+  CHECK(std::abs(change(2)) < 0.1 * std::abs(change(5)));
+}
+
+TEST_CASE("wear: stretches out of order, off the line, or without a share: located, exit 2") {
+  const std::string scene = "check '" + kScene + "' ";
+  auto r = wwtest::run_cli(scene +
+                           "--set 'catenary.wear.starts_m=[100.0, 150.0]' --set 'catenary.wear.ends_m=[200.0, "
+                           "250.0]' --set 'catenary.wear.section_fractions=[0.9, 0.9]'");
+  CHECK(r.code == 2);
+  CHECK(r.err.find("catenary.wear.starts_m: worn stretches must be in order and apart (150 m starts before") !=
+        std::string::npos);
+  r = wwtest::run_cli(scene +
+                      "--set 'catenary.wear.starts_m=[500.0]' --set 'catenary.wear.ends_m=[700.0]' --set "
+                      "'catenary.wear.section_fractions=[0.9]'");
+  CHECK(r.code == 2);
+  CHECK(r.err.find("the worn stretch from 500 to 700 m is not a stretch of the line") != std::string::npos);
+  r = wwtest::run_cli(scene + "--set 'catenary.wear.starts_m=[100.0]' --set 'catenary.wear.ends_m=[200.0]'");
+  CHECK(r.code == 2);
+  CHECK(r.err.find("catenary.wear.section_fractions: 0 shares for 1 worn stretches") != std::string::npos);
+  r = wwtest::run_cli(scene +
+                      "--set 'catenary.wear.starts_m=[100.0]' --set 'catenary.wear.ends_m=[200.0]' --set "
+                      "'catenary.wear.section_fractions=[0.0]'");
+  CHECK(r.code == 2);
+  r = wwtest::run_cli(scene +
+                      "--set 'catenary.wear.starts_m=[100.0]' --set 'catenary.wear.ends_m=[200.0]' --set "
+                      "'catenary.wear.section_fractions=[0.8]' --set 'run.model=\"string_modal\"'");
+  CHECK(r.code == 2);
+  CHECK(r.err.find("has no worn stretches") != std::string::npos);
 }

@@ -302,6 +302,30 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
     o << "</table><p>Droppers of the central span from form-finding; all in <a "
          "href=\"droppers.csv\">droppers.csv</a>.</p>\n";
   }
+  // the line as built: hard spots and worn stretches, where the scene has them
+  const HardSpotsDesc& spots = s.catenary.hard_spots;
+  const WearDesc& wear = s.catenary.wear;
+  if (!spots.positions_m.empty() || !wear.starts_m.empty()) {
+    o << "<h3 id=\"irregularities\">Irregularities of the line</h3><table><tr><th>what</th><th>where [m]</th>"
+         "<th>in the window</th><th>size</th></tr>\n";
+    for (std::size_t j = 0; j < spots.positions_m.size(); ++j) {
+      const double k = j < spots.stiffnesses_N_m.size() ? spots.stiffnesses_N_m[j] : 0.0;
+      o << "<tr><td>hard spot</td><td class=\"n\">" << num(spots.positions_m[j]) << "</td><td>"
+        << (s.analysis.in_window(spots.positions_m[j]) ? "yes" : "no") << "</td><td>"
+        << num(j < spots.masses_kg.size() ? spots.masses_kg[j] : 0.0) << " kg"
+        << (k > 0 ? ", spring " + num(k) + " N/m" : std::string()) << "</td></tr>\n";
+    }
+    for (std::size_t j = 0; j < wear.starts_m.size() && j < wear.ends_m.size(); ++j) {
+      const bool inside = wear.ends_m[j] > s.analysis.window_start_m && wear.starts_m[j] < s.analysis.window_end_m;
+      o << "<tr><td>worn stretch</td><td class=\"n\">" << num(wear.starts_m[j]) << "-" << num(wear.ends_m[j])
+        << "</td><td>" << (inside ? "yes" : "no") << "</td><td>"
+        << num(100 * (j < wear.section_fractions.size() ? wear.section_fractions[j] : 1.0), 3)
+        << " % of the section left</td></tr>\n";
+    }
+    o << "</table><p>Hard spots are point masses (and springs to ground) on the contact wire; a worn stretch has "
+         "the contact wire's mass times the share of its section left and its bending stiffness times the share "
+         "squared [A], at the same tension (catenary.hard_spots and catenary.wear in the scene table).</p>\n";
+  }
   o << "</section>\n";
   // the scene
   o << "<section id=\"scene\"><h2>The scene</h2><p>Provenance marks: [P] peer-reviewed, [S] secondary source, [A] our "

@@ -176,3 +176,26 @@ TEST_CASE("wear: stretches out of order, off the line, or without a share: locat
   CHECK(r.code == 2);
   CHECK(r.err.find("has no worn stretches") != std::string::npos);
 }
+
+TEST_CASE("irregularities: the report lists the line's hard spots and worn stretches, and only when it has them") {
+  const std::string dir = wwtest::temp_dir("irregularity-report");
+  const std::string common = "report '" + kScene + "' --no-animation -q --set 'run.model=\"stiffness\"' ";
+  auto r = wwtest::run_cli(common +
+                           "--set 'catenary.hard_spots.positions_m=[330.0, 550.0]' --set "
+                           "'catenary.hard_spots.masses_kg=[8.0, 2.0]' --set "
+                           "'catenary.hard_spots.stiffnesses_N_m=[500.0, 0.0]' --set "
+                           "'catenary.wear.starts_m=[250.0]' --set 'catenary.wear.ends_m=[280.0]' --set "
+                           "'catenary.wear.section_fractions=[0.7]' -o '" +
+                           dir + "/with'");
+  REQUIRE(r.code == 0);
+  const std::string html = wwtest::read_file(dir + "/with/index.html");
+  CHECK(html.find("Irregularities of the line") != std::string::npos);
+  CHECK(html.find("<td>hard spot</td><td class=\"n\">330</td><td>yes</td><td>8 kg, spring 500 N/m</td>") !=
+        std::string::npos);
+  CHECK(html.find("<td>hard spot</td><td class=\"n\">550</td><td>no</td><td>2 kg</td>") != std::string::npos);
+  CHECK(html.find("<td>worn stretch</td><td class=\"n\">250-280</td><td>yes</td><td>70 % of the section left</td>") !=
+        std::string::npos);
+  r = wwtest::run_cli(common + "-o '" + dir + "/without'");
+  REQUIRE(r.code == 0);
+  CHECK(wwtest::read_file(dir + "/without/index.html").find("Irregularities of the line") == std::string::npos);
+}

@@ -185,7 +185,6 @@ class RendererPool {
 
  private:
   struct Impl;
-  static void end_workers(Impl& p);
   std::unique_ptr<Impl> impl_;
 };
 

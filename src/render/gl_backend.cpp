@@ -286,14 +286,16 @@ const std::vector<std::uint8_t>& FrameRenderer::render(const DrawList& list) {
   const auto& t = list.triangles;
   bool layered = t.size() % 3 == 0;
   for (std::size_t i = 0; layered && i < t.size(); i += 3) layered = t[i].z == t[i + 1].z && t[i].z == t[i + 2].z;
-  std::vector<std::size_t> order(t.size() / 3);
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  if (layered)
+  std::vector<std::size_t> order;  // triangles back to front, for a layered list only
+  if (layered) {
+    order.resize(t.size() / 3);
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::stable_sort(order.begin(), order.end(),
                      [&](std::size_t a, std::size_t b) { return depth_bits(t[3 * a].z) > depth_bits(t[3 * b].z); });
-  std::vector<Packed> v(3 * order.size());
+  }
+  std::vector<Packed> v(t.size());
   for (std::size_t i = 0; i < v.size(); ++i) {
-    const DrawVertex& d = t[3 * order[i / 3] + i % 3];
+    const DrawVertex& d = layered ? t[3 * order[i / 3] + i % 3] : t[i];
     v[i] = {d.x,
             d.y,
             d.z,

@@ -54,6 +54,16 @@ struct RendererPool::Impl {
   std::vector<Slot> slots;
   std::vector<std::thread> threads;
 
+  // the end: every worker told, and joined (each renderer is destroyed in the thread that made it)
+  void end() {
+    {
+      std::lock_guard<std::mutex> lock(m);
+      shutdown = true;
+    }
+    cv.notify_all();
+    for (auto& t : threads) t.join();
+  }
+
   // worker w: its renderer, then frames w, w + n, ... of each job
   void work(std::size_t w) {
     const std::size_t n = slots.size();
@@ -109,21 +119,12 @@ RendererPool::RendererPool(int width_px, int height_px, int workers) : impl_(std
   try {
     for (std::size_t w = 0; w < p.slots.size(); ++w) p.threads.emplace_back([&p, w] { p.work(w); });
   } catch (...) {
-    end_workers(p);  // a thread that could not start: the ones that did are ended, not left running
+    p.end();  // a thread that could not start: the ones that did are ended, not left running
     throw;
   }
 }
 
-void RendererPool::end_workers(Impl& p) {
-  {
-    std::lock_guard<std::mutex> lock(p.m);
-    p.shutdown = true;
-  }
-  p.cv.notify_all();
-  for (auto& t : p.threads) t.join();  // each renderer is destroyed in the thread that made it
-}
-
-RendererPool::~RendererPool() { end_workers(*impl_); }
+RendererPool::~RendererPool() { impl_->end(); }
 
 int RendererPool::width_px() const { return impl_->width; }
 int RendererPool::height_px() const { return impl_->height; }

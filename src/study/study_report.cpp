@@ -207,6 +207,7 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
   // (grid, one at a time); zipped keys move together, and listed cases set any keys at once
   const bool apart = st.design == StudyDesign::Grid || st.design == StudyDesign::OneAtATime;
   const bool listed = st.design == StudyDesign::Cases;
+  const bool drawn = st.design == StudyDesign::MonteCarlo;  // (each case its own value: points, no lines)
   auto case_name = [&](int index) {
     return listed && static_cast<std::size_t>(index) < st.case_names.size()
                ? st.case_names[static_cast<std::size_t>(index)]
@@ -273,6 +274,7 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
       s.label = label;
       s.right_axis = right;
       s.color = color;
+      if (drawn) s.kind = Series::Kind::Markers;
       const auto m = marginal(line, static_cast<int>(3 + p), col.of(name));
       std::vector<std::pair<double, double>> xy;
       for (const auto& [v, y] : m) xy.push_back({ax.x(v), y});
@@ -292,7 +294,7 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
       a.y_right.label = "standard deviation sd [N]";
       a.series = {series(pre + "mean_force_N", "Fm", false, 0), series(pre + "std_force_N", "sd", true, 1)};
       // the cases themselves as dots on the lines
-      const std::size_t lines = a.series.size();
+      const std::size_t lines = drawn ? 0 : a.series.size();
       for (std::size_t j = 0; j < lines; ++j) {
         Series dots = a.series[j];
         dots.kind = Series::Kind::Markers;
@@ -348,7 +350,6 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
   // Monte Carlo: per pantograph, each statistic's spread over the cases (percentiles, histograms),
   // how its mean and 95th percentile settle as cases are added, the share of cases failing each
   // check, and the worst cases
-  const bool drawn = st.design == StudyDesign::MonteCarlo;
   const std::vector<std::pair<std::string, std::string>> spread_stats = {{"mean_force_N", "Fm [N]"},
                                                                          {"std_force_N", "sd [N]"},
                                                                          {"stat_max_force_N", "Fm + 3 sd [N]"},
@@ -496,17 +497,6 @@ void write_study_report(const std::string& dir, const Study& st, const std::vect
       spread_html << "</table></div>\n";
     }
   }
-  // Monte Carlo: the statistics against each drawn key as points (each case its own value)
-  if (drawn)
-    for (auto& nf : against) {
-      std::vector<Series> dots;
-      for (auto& sr : nf.figure.series)
-        if (sr.kind == Series::Kind::Line) {
-          sr.kind = Series::Kind::Markers;
-          dots.push_back(sr);
-        }
-      nf.figure.series = dots;
-    }
 
   // the verdict's Fm limits against speed with every case's point, from the base scene's criteria set
   std::vector<NamedFigure> verdict;

@@ -259,6 +259,7 @@ add_executable(wirewave_tests
   tests/physics/test_pantograph_nonlinear.cpp
   tests/physics/test_two_strips.cpp
   tests/physics/test_spans.cpp
+  tests/physics/test_moving_window.cpp
   tests/physics/test_overlaps.cpp
   tests/physics/test_statics.cpp
   tests/physics/test_stiffness_model.cpp

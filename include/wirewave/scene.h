@@ -309,10 +309,16 @@ struct RunDesc {
   double time_step_s = 0.0;        ///< 0: the model's safe default [s]
   double element_length_m = 0.25;  ///< mesh size of the static (and fe) wire model [m]
   int modes = 300;                 ///< string_modal only
+  double moving_window_s = 0.0;    ///< fe: the moving window's reach, as a wave's time to run it [s]; 0: whole line
 
   /// Train speed in m/s.
   double speed_m_s() const { return speed_kmh / 3.6; }
 };
+
+/// The least reach of the fe model's moving window, run.moving_window_s [A]: on the shipped
+/// three-section lines shorter ones moved a statistic by more than 1 % against the whole line
+/// (docs/lines.md).
+inline constexpr double kLeastMovingWindow_s = 6.0;
 
 /// What to evaluate.
 struct AnalysisDesc {

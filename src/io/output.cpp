@@ -10,6 +10,7 @@
 #include "wirewave/integrator.h"
 #include "wirewave/recording.h"
 #include "wirewave/version.h"
+#include "wirewave/wave.h"
 
 namespace wirewave {
 
@@ -106,6 +107,8 @@ std::string metrics_json(const Model& m, const Recording& rec, const Evaluation&
     << ", \"time_step_s\": " << num(m.time_step_s()) << ", \"sample_interval_s\": " << num(m.sample_interval_s())
     << ", \"window_start_m\": " << num(m.scene().analysis.window_start_m)
     << ", \"window_end_m\": " << num(m.scene().analysis.window_end_m)
+    << ", \"moving_window_s\": " << num(m.scene().run.moving_window_s)
+    << ", \"moving_window_reach_m\": " << num(moving_window_reach_m(m.scene()))
     << ",\n          \"lowpass\": {\"cutoff_hz\": " << num(m.scene().analysis.lowpass_hz)
     << ", \"filter\": \"Butterworth order 4, forward-backward (zero phase, -6 dB at cut-off)\"}},\n";
   o << "  \"catenary\": {\"wave_speed_m_s\": " << num(w.contact_wave_speed_m_s)

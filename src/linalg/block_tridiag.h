@@ -32,19 +32,20 @@ class BlockTridiag {
     return out;
   }
 
-  /// y = A x (x, y of size B * stations), or y = A x + c z when z is given; with `first` stations
-  /// only (A's coupling past them zero: the rest of x and y is left alone).
-  void multiply(const double* x, double* y, double c = 0.0, const double* z = nullptr, int first = -1) const {
+  /// y = A x (x, y of size B * stations), or y = A x + c z when z is given; over the stations
+  /// [from, first) only when given (A's coupling past them taken as zero: the rest of y is left alone).
+  void multiply(const double* x, double* y, double c = 0.0, const double* z = nullptr, int first = -1,
+                int from = 0) const {
     const int n = first < 0 ? stations() : first;
     if (Ut_.size() != U.size()) {  // transposed couplings, stored once for the products
       Ut_.resize(U.size());
       for (std::size_t i = 0; i < U.size(); ++i) Ut_[i] = U[i].transpose();
     }
     auto X = [x](int i) { return Eigen::Map<const Vec>(x + B * i); };
-    for (int i = 0; i < n; ++i) {
+    for (int i = from; i < n; ++i) {
       Vec s = D[i] * X(i);
       if (i + 1 < n) s.noalias() += U[i] * X(i + 1);
-      if (i > 0) s.noalias() += Ut_[i - 1] * X(i - 1);
+      if (i > from) s.noalias() += Ut_[i - 1] * X(i - 1);
       if (z) s.noalias() += c * Eigen::Map<const Vec>(z + B * i);
       Eigen::Map<Vec>(y + B * i) = s;
     }

@@ -21,6 +21,7 @@ FeLine::FeLine(const SceneDesc& scene) {
       std::array<bool, kLocalDofs> a{};
       for (int l = 0; l < kLocalDofs; ++l) a[l] = sec.fe->active(i, l);
       active_.push_back(a);
+      station_x_.push_back(t.start_m + sec.fe->mesh().x_m[static_cast<std::size_t>(i)]);
     }
     dofs_ += sec.fe->dofs();
     sections_.push_back(std::move(sec));
@@ -70,6 +71,12 @@ FeLine::FeLine(const SceneDesc& scene) {
     second_shapes_.push_back(none);
     second_z_.push_back(z2);
   }
+}
+
+std::size_t FeLine::section_of(int station) const {
+  std::size_t k = 0;
+  while (k + 1 < sections_.size() && station >= sections_[k + 1].first_station) ++k;
+  return k;
 }
 
 std::size_t FeLine::owner_at(double x_m) const { return running_section(tension_sections_, x_m); }

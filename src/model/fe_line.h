@@ -28,6 +28,11 @@ class FeLine {
   /// Unknowns per station block: 6 with stitch wires, else 4.
   int block() const { return sections_.front().fe->block(); }
   bool active(int station, int local) const { return active_[static_cast<std::size_t>(station)][local]; }
+  /// Where each station of the line's system lies along the line [m] (each section's from its
+  /// first support to its last, one section after the other).
+  const std::vector<double>& station_x_m() const { return station_x_; }
+  /// The section a station of the line's system belongs to.
+  std::size_t section_of(int station) const;
   const BlockTridiag<kLocalDofs>& mass() const { return M_; }
   const BlockTridiag<kLocalDofs>& stiffness() const { return K_; }
   /// Every section's droppers, section by section: stations of the line's system, spans of the line.
@@ -65,6 +70,7 @@ class FeLine {
   std::vector<Section> sections_;
   std::vector<TensionSection> tension_sections_;
   std::vector<std::array<bool, kLocalDofs>> active_;
+  std::vector<double> station_x_;
   int dofs_ = 0;
   BlockTridiag<kLocalDofs> M_, K_;
   std::vector<FeDropper> droppers_;

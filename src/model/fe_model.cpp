@@ -10,30 +10,60 @@
 #include "../linalg/block_tridiag.h"
 #include "fe_line.h"
 #include "fe_stepper.h"
+#include "fe_window.h"
 #include "wirewave/catenary_model.h"
 #include "wirewave/error.h"
+#include "wirewave/wave.h"
 
 namespace wirewave {
 
 namespace {
 
 // a column of an inverse with the range [lo, hi) outside of which it is below round-off: the
-// effective stiffness K + 4M/dt^2 + ... has a Green's function that decays over about c dt / 2,
-// so its columns are local and every product with them costs a few stations, not the line
+// effective stiffness K + 4M/dt^2 + ... has a Green's function that falls by about five per
+// station, so its columns are local and every product with them costs some stations, not the line
 struct Column {
   std::vector<double> x;
   int lo = 0, hi = 0;
 };
 
+// the same, stored from lo on: x[i - lo] is entry i
+struct Piece {
+  std::vector<double> x;
+  int lo = 0, hi = 0;
+};
+
+// the piece of y (entry i of the column: y[i - first]) beyond which its entries are below 1e-15 of
+// the largest
+Piece trim(const std::vector<double>& y, int first) {
+  double big = 0;
+  for (double v : y) big = std::max(big, std::abs(v));
+  int a = 0, b = static_cast<int>(y.size());
+  while (a < b && std::abs(y[static_cast<std::size_t>(a)]) <= 1e-15 * big) ++a;
+  while (b > a && std::abs(y[static_cast<std::size_t>(b - 1)]) <= 1e-15 * big) --b;
+  Piece p;
+  p.x.assign(y.begin() + a, y.begin() + b);
+  p.lo = first + a;
+  p.hi = first + b;
+  return p;
+}
+
 // columns of an inverse, K^-1 e_dof, kept for the few unknowns in use
-template <typename Matrix>
+template <int B>
 class ColumnCache {
  public:
-  ColumnCache(const Matrix& K, std::size_t capacity) : K_(K), capacity_(capacity) {}
+  ColumnCache(const BlockTridiag<B>& K, std::size_t capacity) : K_(K), capacity_(capacity) {}
   /// Columns solved over the first `stations` stations only (the rest of the line decoupled and
   /// at rest: FeLine's sections no head has reached); -1: all.
   void limit(int stations) { stations_ = stations; }
-  const Column& column(int dof) {
+  /// Columns of the moving window's matrix instead (zero for an unknown outside it): every
+  /// column kept so far dropped.
+  void use(const FeWindow<B>* window) {
+    window_ = window;
+    map_.clear();
+    order_.clear();
+  }
+  const Piece& column(int dof) {
     auto it = map_.find(dof);
     if (it != map_.end()) {
       order_.splice(order_.begin(), order_, it->second);  // most recently used first
@@ -43,29 +73,32 @@ class ColumnCache {
       map_.erase(order_.back().first);
       order_.pop_back();
     }
-    Column col;
-    col.x.assign(static_cast<std::size_t>(K_.size()), 0.0);
-    col.x[dof] = 1.0;
-    K_.solve(col.x.data(), stations_);
-    // the range beyond which entries are below 1e-15 of the largest (set to zero there)
-    double big = 0;
-    for (double v : col.x) big = std::max(big, std::abs(v));
-    const int n = static_cast<int>(col.x.size());
-    col.lo = 0;
-    while (col.lo < n && std::abs(col.x[col.lo]) <= 1e-15 * big) col.x[col.lo++] = 0.0;
-    col.hi = n;
-    while (col.hi > col.lo && std::abs(col.x[col.hi - 1]) <= 1e-15 * big) col.x[--col.hi] = 0.0;
+    Piece col;
+    if (window_) {
+      // solved around the unknown (one the window holds does not move: its column is zero)
+      if (dof >= B * window_->lo && dof < B * window_->hi) {
+        const int first = window_->column(dof, work_);
+        col = trim(work_, first);
+      }
+    } else {
+      work_.assign(static_cast<std::size_t>(K_.size()), 0.0);
+      work_[static_cast<std::size_t>(dof)] = 1.0;
+      K_.solve(work_.data(), stations_);
+      col = trim(work_, 0);
+    }
     order_.emplace_front(dof, std::move(col));
     map_[dof] = order_.begin();
     return order_.front().second;
   }
 
  private:
-  const Matrix& K_;
+  const BlockTridiag<B>& K_;
   std::size_t capacity_;
   int stations_ = -1;
-  std::list<std::pair<int, Column>> order_;
-  std::unordered_map<int, std::list<std::pair<int, Column>>::iterator> map_;
+  const FeWindow<B>* window_ = nullptr;
+  std::vector<double> work_;
+  std::list<std::pair<int, Piece>> order_;
+  std::unordered_map<int, std::list<std::pair<int, Piece>>::iterator> map_;
 };
 
 // unknowns are station * B + local dof
@@ -96,15 +129,16 @@ void solve_sparse(Cache& cache, const SparseVector& c, Column& out) {
   out.lo = static_cast<int>(out.x.size());
   out.hi = 0;
   for (int k = 0; k < c.n; ++k) {
-    const Column& col = cache.column(c.dof[k]);
+    const Piece& col = cache.column(c.dof[k]);
+    if (col.hi <= col.lo) continue;
     out.lo = std::min(out.lo, col.lo);
     out.hi = std::max(out.hi, col.hi);
   }
   std::fill(out.x.begin() + out.lo, out.x.begin() + std::max(out.lo, out.hi), 0.0);
   for (int k = 0; k < c.n; ++k) {
-    const Column& col = cache.column(c.dof[k]);
+    const Piece& col = cache.column(c.dof[k]);
     const double w = c.w[k];
-    for (int i = col.lo; i < col.hi; ++i) out.x[i] += w * col.x[i];
+    for (int i = col.lo; i < col.hi; ++i) out.x[i] += w * col.x[static_cast<std::size_t>(i - col.lo)];
   }
 }
 
@@ -153,7 +187,8 @@ class CoupledSolve {
       for (std::size_t p = 0; p < contacts.size(); ++p)
         if (contact_active[p]) terms.push_back(&term(true, static_cast<int>(p), contacts[p], cache));
       for (std::size_t d = 0; d < dr.size(); ++d)
-        if (slack[d]) terms.push_back(&term(false, static_cast<int>(d), dropper_vector(dr[d], B_), cache));
+        if (slack[d] && computed(dr[d]))
+          terms.push_back(&term(false, static_cast<int>(d), dropper_vector(dr[d], B_), cache));
       const int k = static_cast<int>(terms.size());
       Eigen::MatrixXd A = Eigen::MatrixXd::Zero(k, k);
       Eigen::VectorXd rhs(k);
@@ -180,7 +215,11 @@ class CoupledSolve {
       }
       Eigen::VectorXd m = k ? Eigen::VectorXd(A.partialPivLu().solve(rhs)) : Eigen::VectorXd();
       // the displacement of this active set
-      u = u_free;
+      // (a moving window's held stations are in u already, as in u_free)
+      if (hi_ < (1 << 30))
+        std::copy(u_free.begin() + B_ * lo_, u_free.begin() + B_ * hi_, u.begin() + B_ * lo_);
+      else
+        u = u_free;
       for (int j = 0; j < k; ++j) {
         const double a = m[j];
         const Column& Z = terms[j]->Z;
@@ -221,7 +260,8 @@ class CoupledSolve {
           changed = true;
         }
       for (std::size_t d = 0; d < dr.size(); ++d)
-        if (!slack[d] && dr[d].static_tension_N + dr[d].stiffness_N_m * dropper_vector(dr[d], B_).dot(u) < 0) {
+        if (!slack[d] && computed(dr[d]) &&
+            dr[d].static_tension_N + dr[d].stiffness_N_m * dropper_vector(dr[d], B_).dot(u) < 0) {
           slack[d] = true;
           changed = true;
         }
@@ -243,11 +283,22 @@ class CoupledSolve {
       if (t.contact) t.valid = false;
   }
 
+  // the moving window's stations [lo, hi): droppers outside it are held as they are (slack or
+  // taut); every column is solved again
+  void window(int lo, int hi) {
+    lo_ = lo;
+    hi_ = hi;
+    for (auto& [key, t] : terms_) t.valid = false;
+  }
+
  private:
   const FeLine& fe_;
   double kc_;
   int B_, n_, wires_;
+  int lo_ = 0, hi_ = 1 << 30;  // stations computed
   std::unordered_map<long, Term> terms_;
+
+  bool computed(const FeDropper& d) const { return d.station >= lo_ && d.station < hi_; }
 
   Term& term(bool contact, int id, const SparseVector& c, Cache& cache) {
     const long key = contact ? -1 - id : id;
@@ -267,7 +318,7 @@ class CoupledSolve {
 // what an fe step keeps to save work: factor columns, the coupled solve's terms, buffers
 template <int B>
 struct FeScratch : StepBuffers {
-  using Cache = ColumnCache<BlockTridiag<B>>;
+  using Cache = ColumnCache<B>;
   FeScratch(const FeLine& fe, const BlockTridiag<B>& effective, double contact_stiffness, int n, std::size_t n_pan,
             std::size_t n_contacts)
       : cache(effective, 96), coupled(fe, contact_stiffness, B) {
@@ -287,16 +338,22 @@ struct FeScratch : StepBuffers {
   std::vector<double> contact_forces;               // the last solve's force of each strip on each wire [N]
   SparseForces loads;                               // constant forces at t_{k+1}
   int stations = -1;                                // the step's stations: those of the sections reached
+  FeWindow<B> window;                               // the moving window, when the run has one
+  int from = 0;                                     // its first station (0: none)
+  double placed_front_m = -1e300;                   // the heads' front when it was placed
+  int placed_reached = -1;                          // the stations reached then
 };
 
 template <int B>
 class FeModel final : public CatenaryModel {
  public:
   using Matrix = BlockTridiag<B>;
-  using Cache = ColumnCache<Matrix>;
+  using Cache = ColumnCache<B>;
 
   FeModel(std::shared_ptr<const FeLine> fe, const SceneDesc& scene, double dt, const std::vector<int>& window)
-      : fe_(std::move(fe)), stepper_(*fe_, dt, scene.catenary.rayleigh_alpha_1_s, scene.catenary.rayleigh_beta_s) {
+      : fe_(std::move(fe)),
+        stepper_(*fe_, dt, scene.catenary.rayleigh_alpha_1_s, scene.catenary.rayleigh_beta_s),
+        reach_m_(moving_window_reach_m(scene)) {
     if (!stepper_.ok()) throw RunError("the catenary's stiffness is not positive definite (a wire without support?)");
     // the window's steady arms (stations of the line's mesh) on their running wires
     for (int station : window)
@@ -392,12 +449,16 @@ class FeModel final : public CatenaryModel {
     FeScratch<B>& w = scratch_of<FeScratch<B>>(*this, m, s);
     w.stations = reached_stations(m, s.step + 1);
     w.cache.limit(w.stations);
-    stepper_.rhs(s, w.r, w.w, w.stations);
+    if (reach_m_ > 0) move_window(m, s, w, s.step + 1);
+    stepper_.rhs(s, w.r, w.w, w.stations, w.from);
+    if (reach_m_ > 0) w.window.add_damping(s.wire.data(), w.r.data(), stepper_.damping_in_rhs());
     place(m, w, s.step + 1);
     add_constant_forces(m, w, w.r);
-    const auto used = static_cast<std::ptrdiff_t>(B * w.stations);
-    std::copy(w.r.begin(), w.r.begin() + used, w.u_free.begin());
-    stepper_.effective().solve(w.u_free.data(), w.stations);
+    std::copy(w.r.begin() + B * w.from, w.r.begin() + B * w.stations, w.u_free.begin() + B * w.from);
+    if (reach_m_ > 0)
+      w.window.solve(w.u_free.data());
+    else
+      stepper_.effective().solve(w.u_free.data(), w.stations);
   }
 
   // the coupled contact and slack-dropper solve: each strip's force, the sum over its wires
@@ -413,7 +474,7 @@ class FeModel final : public CatenaryModel {
   // accept the step; the least dropper force so far
   void commit(const Model& m, State& s, const std::vector<double>& forces) const override {
     FeScratch<B>& w = scratch_of<FeScratch<B>>(*this, m, s);
-    stepper_.advance(s, w.u_new, w.r, w.loads, w.coupled.applied, w.stations);
+    stepper_.advance(s, w.u_new, w.r, w.loads, w.coupled.applied, w.stations, w.from);
     for (std::size_t d = 0; d < fe_->droppers().size(); ++d)
       s.min_dropper_force_N = std::min(s.min_dropper_force_N, dropper_force(s, d));
     set_forces(m, s, forces);
@@ -454,6 +515,66 @@ class FeModel final : public CatenaryModel {
   std::shared_ptr<const FeLine> fe_;
   FeStepper<B> stepper_;
   std::vector<int> window_dofs_;  // contact-wire unknowns of the window's steady arms
+  double reach_m_ = 0;  // the moving window's reach ahead of the heads, kBehindShare of it behind (0: the whole line)
+
+  // The moving window at step k (run.moving_window_s): from kBehindShare of the reach behind the
+  // rearmost strip to the reach plus kMoveShare of it ahead of the foremost one (within the
+  // sections reached), placed again once the foremost strip has moved that share. (Behind, the
+  // waves matter only as they come back; ahead, the wire the head will meet is in the window.) Each end that cuts a
+  // section carries an absorbing layer over its outer kLayerShare of the reach: mass-proportional damping eta rising as
+  // the square of the depth into the layer to kAbsorbing_1_s at the end (eta / 2 is the decay rate of a wave's
+  // amplitude: on the layer's mean, a third of the end's, a wave at 120 m/s loses a factor e per 24 m it runs in it,
+  // and about 400 over the 80 m layer of the shipped lines there and back). The stations that leave the window keep
+  // their displacement (held there, and in every output), those that enter keep theirs (the static start's) at rest.
+  // The constants [A]: measured on the shipped three-section line (docs/lines.md), the statistics hardly move with
+  // kAbsorbing_1_s from 5 to 100 and grow worse with longer layers (they damp the waves running ahead of a head that it
+  // meets).
+  static constexpr double kLayerShare = 0.3, kAbsorbing_1_s = 30.0, kMoveShare = 0.1, kBehindShare = 0.75;
+  void move_window(const Model& m, State& s, FeScratch<B>& w, long k) const {
+    double rear = 1e300, front = -1e300;
+    for (std::size_t i = 0; i < m.pantographs().size(); ++i)
+      for (double o : m.pantographs()[i].strip_offset_m) {
+        rear = std::min(rear, m.position_at_step_m(i, k) + o);
+        front = std::max(front, m.position_at_step_m(i, k) + o);
+      }
+    const double move = kMoveShare * reach_m_;
+    if (w.placed_reached == w.stations && front < w.placed_front_m + move) {
+      w.stations = w.window.hi;
+      w.from = w.window.lo;
+      return;
+    }
+    const std::vector<double>& xs = fe_->station_x_m();
+    const double x_lo = rear - kBehindShare * reach_m_, x_hi = front + reach_m_ + move;
+    int lo = 0, hi = 0;
+    while (lo < w.stations - 1 && xs[static_cast<std::size_t>(lo)] < x_lo) ++lo;
+    for (int i = lo; i < w.stations; ++i)
+      if (xs[static_cast<std::size_t>(i)] <= x_hi) hi = i + 1;
+    hi = std::max(hi, lo + 1);
+    // the absorbing layers, where an end cuts a section
+    std::vector<double> eta(static_cast<std::size_t>(hi - lo), 0.0);
+    const auto first_of = [&](int st) { return fe_->sections()[fe_->section_of(st)].first_station; };
+    const auto end_of = [&](int st) {
+      const std::size_t sec = fe_->section_of(st);
+      return sec + 1 < fe_->sections().size() ? fe_->sections()[sec + 1].first_station : fe_->stations();
+    };
+    const double layer = kLayerShare * reach_m_;
+    if (lo > first_of(lo))
+      FeWindow<B>::add_layer(eta, lo, xs, lo, std::min(end_of(lo), hi), x_lo, layer, kAbsorbing_1_s);
+    if (hi < end_of(hi - 1))
+      FeWindow<B>::add_layer(eta, lo, xs, std::max(first_of(hi - 1), lo), hi, x_hi, layer, kAbsorbing_1_s);
+    w.placed_front_m = front;
+    w.placed_reached = w.stations;
+    if (!w.window.place(stepper_.effective(), stepper_.mass(), lo, hi, eta, stepper_.damping_in_effective()))
+      throw RunError("the moving window's effective stiffness is not positive definite");
+    // the step's invariant over the new window: wire_effective_load = K_hat u; the held stations'
+    // free solution is their displacement
+    w.window.product(s.wire.data(), s.wire_effective_load.data());
+    w.u_free = w.u_new = s.wire;
+    w.cache.use(&w.window);
+    w.coupled.window(lo, hi);
+    w.stations = hi;
+    w.from = lo;
+  }
 
   // the contacts of the lumped pantographs: one per strip and wire
   std::size_t contact_count(const Model& m) const {

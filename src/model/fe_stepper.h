@@ -59,6 +59,10 @@ class FeStepper {
   const Matrix& statics() const { return Ks_; }
   const Matrix& mass() const { return M_; }
   const Matrix& stiffness() const { return K_; }
+  /// The factor of an added damping C_x in K_hat (2/dt) and in the right-hand side (2/dt (1 - kk)):
+  /// the moving window's absorbing layers.
+  double damping_in_effective() const { return 2 / dt_; }
+  double damping_in_rhs() const { return 2 / dt_ * (1 - ckh_); }
 
   /// A state at rest at zero displacement (its wire fields sized).
   void rest(State& s) const {
@@ -75,13 +79,14 @@ class FeStepper {
   }
 
   /// Right-hand side of the step without the forces at t_{k+1} (the caller adds those); `w` is
-  /// scratch. With `stations`, the first so many only: the line beyond them is at rest, and stays
-  /// so exactly (FeLine: sections no head has reached), so its entries are left alone.
-  void rhs(const State& s, std::vector<double>& r, std::vector<double>& w, int stations = -1) const {
+  /// scratch. With `stations`, the stations [from, stations) only: the line beyond them is at rest,
+  /// and stays so exactly (FeLine: sections no head has reached), or is held (the moving window:
+  /// FeWindow), so its entries are left alone.
+  void rhs(const State& s, std::vector<double>& r, std::vector<double>& w, int stations = -1, int from = 0) const {
     const int n = stations < 0 ? n_ : B * stations;
     w.resize(static_cast<std::size_t>(n_));
-    for (int i = 0; i < n; ++i) w[i] = cu_ * s.wire[i] + cv_ * s.wire_rate[i];
-    M_.multiply(w.data(), r.data(), ckh_, s.wire_effective_load.data(), stations);
+    for (int i = B * from; i < n; ++i) w[i] = cu_ * s.wire[i] + cv_ * s.wire_rate[i];
+    M_.multiply(w.data(), r.data(), ckh_, s.wire_effective_load.data(), stations, from);
     for (const auto& [c, a] : s.wire_forces) c.add_to(r, a);
   }
 
@@ -89,12 +94,12 @@ class FeStepper {
   /// `solved` (contacts, slack droppers); `loads` and `solved` are the forces at t_{k+1}. u_new gets
   /// the old u; r is consumed.
   void advance(State& s, std::vector<double>& u_new, std::vector<double>& r, const SparseForces& loads,
-               const SparseForces& solved, int stations = -1) const {
+               const SparseForces& solved, int stations = -1, int from = 0) const {
     s.wire_effective_load.swap(r);  // r is rebuilt by the next rhs()
     for (const auto& [c, a] : solved) c.add_to(s.wire_effective_load, a);
     std::vector<double>&u = s.wire, &v = s.wire_rate;
     const int n = stations < 0 ? n_ : B * stations;
-    for (int i = 0; i < n; ++i) v[i] = 2 / dt_ * (u_new[i] - u[i]) - v[i];
+    for (int i = B * from; i < n; ++i) v[i] = 2 / dt_ * (u_new[i] - u[i]) - v[i];
     u.swap(u_new);
     s.wire_forces = loads;
     s.wire_forces.insert(s.wire_forces.end(), solved.begin(), solved.end());

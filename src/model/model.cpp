@@ -148,6 +148,11 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
                         std::string("the ") + name_of(kind) + " model runs one tension section (" +
                             (string ? "the paper's string between two anchors" : "one wire's elasticity") +
                             "): a line of several sections with overlaps runs with \"fe\""});
+  if (!fe && scene.run.moving_window_s > 0)
+    problems.push_back({location_of(scene, "run.moving_window_s"), "run.moving_window_s",
+                        std::string("the ") + name_of(kind) +
+                            " model has no moving window (it computes its whole line every step): it is the fe "
+                            "model's; leave it out or 0"});
   if (fe && m.integrator_ != IntegratorKind::Newmark)
     problems.push_back({location_of(scene, "run.integrator"), "run.integrator",
                         "the fe model is implicit: it runs with \"newmark\" (average acceleration) only"});

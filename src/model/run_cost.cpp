@@ -8,6 +8,7 @@
 
 #include "../scene/validate.h"
 #include "wirewave/model.h"
+#include "wirewave/wave.h"
 
 namespace wirewave {
 
@@ -83,7 +84,15 @@ RunCost estimate_run_cost(const SceneDesc& s) {
   const double pans = static_cast<double>(std::max<std::size_t>(1, s.pantographs.size()));
   if (r.model == ModelKind::Fe) {
     c.unknowns = mesh + masses;
-    c.cpu_s = c.steps * c.unknowns * kFeStep_s;
+    // a moving window steps its share of the line only (its reaches, the heads' spread and the
+    // quarter it moves by)
+    double share = 1.0;
+    if (r.moving_window_s > 0) {
+      double spread = 0;
+      for (const auto& p : s.pantographs) spread = std::max(spread, std::abs(p.offset_m));
+      share = std::min(1.0, (2.25 * moving_window_reach_m(s) + spread) / line);
+    }
+    c.cpu_s = c.steps * c.unknowns * share * kFeStep_s;
   } else if (r.model == ModelKind::StringModal) {
     c.unknowns = 2.0 * r.modes + masses;
     c.cpu_s = c.steps * c.unknowns * kStringStep_s;

@@ -1,12 +1,25 @@
 // Wave relations of the catenary: speeds, Doppler factor, dropper reflection, amplification.
 #include "wirewave/wave.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace wirewave {
 
 double wave_speed_m_s(const WireDesc& w) {
   return w.mass_per_length_kg_m > 0 ? std::sqrt(w.tension_N / w.mass_per_length_kg_m) : 0.0;
+}
+
+double moving_window_reach_m(const SceneDesc& s) {
+  if (s.run.moving_window_s <= 0) return 0.0;
+  double c = 0;
+  for (const TensionSection& t : s.catenary.tension_sections()) {
+    const CatenaryDesc own = s.catenary.section_catenary(t);
+    c = std::max(c, wave_speed_m_s(own.contact_wire));
+    if (own.kind != CatenaryKind::SingleWire) c = std::max(c, wave_speed_m_s(own.messenger_wire));
+    if (own.kind == CatenaryKind::Stitched) c = std::max(c, wave_speed_m_s(own.stitch_wire));
+  }
+  return std::max(0.0, c - s.run.speed_m_s()) * s.run.moving_window_s;
 }
 
 WaveFacts wave_facts(const SceneDesc& s) {

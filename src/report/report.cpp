@@ -16,6 +16,7 @@
 #include "wirewave/plots.h"
 #include "wirewave/validation.h"
 #include "wirewave/version.h"
+#include "wirewave/wave.h"
 
 namespace wirewave {
 
@@ -539,6 +540,12 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
     << integrator_name(m.integrator()) << "</td></tr>"
     << "<tr><th>time step, steps</th><td>" << num(m.time_step_s()) << " s, " << rec.steps << "</td></tr>"
     << "<tr><th>unknowns</th><td>" << m.dofs() << "</td></tr>"
+    << (s.run.moving_window_s > 0
+            ? "<tr><th>moving window</th><td>the line computed " + num(moving_window_reach_m(s), 4) +
+                  " m behind and ahead of the heads ((c - v) x " + num(s.run.moving_window_s) +
+                  " s), the rest held: an approximation, its error against the whole line measured in "
+                  "docs/lines.md (run.moving_window_s = 0 computes the whole line)</td></tr>"
+            : std::string())
     << "<tr><th>simulated, wall time</th><td>" << num(m.duration_s()) << " s in " << num(rec.wall_time_s, 3)
     << " s (real-time factor " << num(m.duration_s() / std::max(rec.wall_time_s, 1e-9), 3) << ")</td></tr>"
     << "<tr><th>date</th><td>" << date << "</td></tr><tr><th>scene file</th><td>" << html_escape(s.source_path)

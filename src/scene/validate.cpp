@@ -184,6 +184,14 @@ void cross_check(SceneDesc& s, std::vector<SceneProblem>& problems) {
     }
   }
 
+  // the fe model's moving window: long enough for the waves the heads meet again
+  // (src/model/fe_window.h; docs/lines.md measures the error)
+  if (s.run.moving_window_s > 0 && s.run.moving_window_s < kLeastMovingWindow_s)
+    problem("run.moving_window_s", fmt(s.run.moving_window_s) + " s is shorter than the least moving window, " +
+                                       fmt(kLeastMovingWindow_s) +
+                                       " s [A] (shorter ones moved a statistic by more than 1 % against the whole "
+                                       "line: docs/lines.md); give at least that, or 0 for the whole line");
+
   // each section's own tensions: one per section
   for (const auto& [key, list] :
        {std::pair<const char*, const std::vector<double>*>{"catenary.overlaps.contact_wire_tensions_N",

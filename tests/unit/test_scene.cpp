@@ -11,6 +11,7 @@
 #include "scene/spec.h"
 #include "wirewave/model.h"
 #include "wirewave/scene.h"
+#include "wirewave/wave.h"
 
 using namespace wirewave;
 
@@ -119,6 +120,7 @@ end_m = 190.0
 time_step_s = 1.5e-4
 element_length_m = 0.4
 modes = 77
+moving_window_s = 0.0
 [analysis]
 window_start_m = 60.0
 window_end_m = 150.0
@@ -311,6 +313,8 @@ TEST_CASE("every scene key, set to a distinctive value, reaches the model") {
          return h <= 0.4 + 1e-12 && h > 0.3;
        }},
       {"run.modes", [&] { return s.run.modes == 77; }},
+      // (a stiffness run has no moving window: what it does is in tests/physics/test_moving_window.cpp)
+      {"run.moving_window_s", [&] { return s.run.moving_window_s == 0.0 && moving_window_reach_m(s) == 0.0; }},
       {"analysis.window_start_m",
        [&] {  // supports at 52, 104, 156: only 104 lies in [60, 150]
          return m.window_supports().size() == 1 && near(mesh.x_m[m.window_supports()[0]], 104.0) &&

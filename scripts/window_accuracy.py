@@ -28,7 +28,9 @@ CASES = [
     ("three_sections_300_double", "three_sections_300_double", []),
     ("stitched_three_sections_350", "stitched_three_sections_350", []),
     ("three_sections_300 at 250 km/h", "three_sections_300", ["run.speed_kmh=250"]),
+    ("three_sections_300, rise 0.05 m", "three_sections_300", ["catenary.overlaps.raise_m=0.05"]),
     ("three_sections_300, rise 0.2 m", "three_sections_300", ["catenary.overlaps.raise_m=0.2"]),
+    ("three_sections_300_double at 250 km/h", "three_sections_300_double", ["run.speed_kmh=250"]),
     ("stitched_three_sections_350 at 250 km/h", "stitched_three_sections_350", ["run.speed_kmh=250"]),
 ]
 KEYS = ["mean_force_N", "std_force_N", "stat_max_force_N", "stat_min_force_N", "max_force_N", "min_force_N",

@@ -316,9 +316,9 @@ struct RunDesc {
 };
 
 /// The least reach of the fe model's moving window, run.moving_window_s [A]: on the shipped
-/// three-section lines shorter ones moved a statistic by more than 1 % against the whole line
-/// (docs/lines.md).
-inline constexpr double kLeastMovingWindow_s = 6.0;
+/// three-section lines 6 s moved a statistic by more than 1 % against the whole line, 7 s by at
+/// most 0.06 % (docs/lines.md).
+inline constexpr double kLeastMovingWindow_s = 7.0;
 
 /// What to evaluate.
 struct AnalysisDesc {

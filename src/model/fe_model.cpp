@@ -3,6 +3,7 @@
 // with every pantograph in one small system per step (exact for the active set): Joint coupling.
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <list>
 #include <unordered_map>
@@ -340,8 +341,7 @@ struct FeScratch : StepBuffers {
   int stations = -1;                                // the step's stations: those of the sections reached
   FeWindow<B> window;                               // the moving window, when the run has one
   int from = 0;                                     // its first station (0: none)
-  double placed_front_m = -1e300;                   // the heads' front when it was placed
-  int placed_reached = -1;                          // the stations reached then
+  std::array<int, 3> placed{-1, -1, -1};            // the window's place: its move, first and end station
 };
 
 template <int B>
@@ -519,37 +519,65 @@ class FeModel final : public CatenaryModel {
 
   // The moving window at step k (run.moving_window_s): from kBehindShare of the reach behind the
   // rearmost strip to the reach plus kMoveShare of it ahead of the foremost one (within the
-  // sections reached), placed again once the foremost strip has moved that share. (Behind, the
-  // waves matter only as they come back; ahead, the wire the head will meet is in the window.) Each end that cuts a
-  // section carries an absorbing layer over its outer kLayerShare of the reach: mass-proportional damping eta rising as
-  // the square of the depth into the layer to kAbsorbing_1_s at the end (eta / 2 is the decay rate of a wave's
-  // amplitude: on the layer's mean, a third of the end's, a wave at 120 m/s loses a factor e per 24 m it runs in it,
-  // and about 400 over the 80 m layer of the shipped lines there and back). The stations that leave the window keep
-  // their displacement (held there, and in every output), those that enter keep theirs (the static start's) at rest.
-  // The constants [A]: measured on the shipped three-section line (docs/lines.md), the statistics hardly move with
-  // kAbsorbing_1_s from 5 to 100 and grow worse with longer layers (they damp the waves running ahead of a head that it
-  // meets).
+  // sections reached), moved on by that share each time the foremost strip has run it. (Behind,
+  // the waves matter only as they come back; ahead, the wire the head will meet is in the
+  // window.) Each end that cuts a section carries an absorbing layer over its outer kLayerShare
+  // of the reach: mass-proportional damping eta rising as the square of the depth into the layer
+  // to kAbsorbing_1_s at the end (eta / 2 is the decay rate of a wave's amplitude: on the layer's
+  // mean, a third of the end's, a wave at 120 m/s loses a factor e per 24 m it runs in it, some
+  // e^7 over the 82 m layer of the shipped lines there and back). The line outside is taken as
+  // at rest in its static equilibrium (the window's ends fixed at zero displacement, where the
+  // layer has brought the wire); the stations a window leaves keep their last displacement in the
+  // outputs and stand still. The constants [A]: measured on the shipped three-section lines
+  // (docs/lines.md); the statistics hardly move with kAbsorbing_1_s from 5 to 100 and grow
+  // worse with longer layers (they damp the waves running ahead of a head that it meets).
   static constexpr double kLayerShare = 0.3, kAbsorbing_1_s = 30.0, kMoveShare = 0.1, kBehindShare = 0.75;
-  void move_window(const Model& m, State& s, FeScratch<B>& w, long k) const {
-    double rear = 1e300, front = -1e300;
-    for (std::size_t i = 0; i < m.pantographs().size(); ++i)
-      for (double o : m.pantographs()[i].strip_offset_m) {
-        rear = std::min(rear, m.position_at_step_m(i, k) + o);
-        front = std::max(front, m.position_at_step_m(i, k) + o);
-      }
+
+  // where the window is at step k, a function of k alone (so a copied State, whose scratch
+  // starts empty, places it as the run did): the stretch the front has run since step 0 in whole
+  // moves, and the sections reached
+  struct WindowPlace {
+    int cell = 0, lo = 0, hi = 0;  // the moves made; its stations [lo, hi)
+    double x_lo = 0, x_hi = 0;     // its ends [m]
+    std::array<int, 3> key() const { return {cell, lo, hi}; }
+  };
+  WindowPlace window_place(const Model& m, long k, int reached) const {
+    auto front_rear = [&](long step, double& front, double& rear) {
+      rear = 1e300;
+      front = -1e300;
+      for (std::size_t i = 0; i < m.pantographs().size(); ++i)
+        for (double o : m.pantographs()[i].strip_offset_m) {
+          rear = std::min(rear, m.position_at_step_m(i, step) + o);
+          front = std::max(front, m.position_at_step_m(i, step) + o);
+        }
+    };
+    double front0, rear0, front, rear;
+    front_rear(0, front0, rear0);
+    front_rear(k, front, rear);
     const double move = kMoveShare * reach_m_;
-    if (w.placed_reached == w.stations && front < w.placed_front_m + move) {
+    WindowPlace p;
+    p.cell = static_cast<int>(std::floor((front - front0) / move + 1e-9));
+    p.x_hi = front0 + (p.cell + 1) * move + reach_m_;
+    p.x_lo = rear0 + p.cell * move - kBehindShare * reach_m_;
+    const std::vector<double>& xs = fe_->station_x_m();
+    while (p.lo < reached - 1 && xs[static_cast<std::size_t>(p.lo)] < p.x_lo) ++p.lo;
+    for (int i = p.lo; i < reached; ++i)
+      if (xs[static_cast<std::size_t>(i)] <= p.x_hi) p.hi = i + 1;
+    p.hi = std::max(p.hi, p.lo + 1);
+    return p;
+  }
+
+  void move_window(const Model& m, State& s, FeScratch<B>& w, long k) const {
+    const WindowPlace p = window_place(m, k, w.stations);
+    if (w.placed == p.key()) {
       w.stations = w.window.hi;
       w.from = w.window.lo;
       return;
     }
-    const std::vector<double>& xs = fe_->station_x_m();
-    const double x_lo = rear - kBehindShare * reach_m_, x_hi = front + reach_m_ + move;
-    int lo = 0, hi = 0;
-    while (lo < w.stations - 1 && xs[static_cast<std::size_t>(lo)] < x_lo) ++lo;
-    for (int i = lo; i < w.stations; ++i)
-      if (xs[static_cast<std::size_t>(i)] <= x_hi) hi = i + 1;
-    hi = std::max(hi, lo + 1);
+    // a fresh scratch (a copied State) where the run kept its window: the State's K_hat u is
+    // that window's already
+    const bool kept = w.placed[0] < 0 && k > 1 && window_place(m, k - 1, reached_stations(m, k - 1)).key() == p.key();
+    const int lo = p.lo, hi = p.hi;
     // the absorbing layers, where an end cuts a section
     std::vector<double> eta(static_cast<std::size_t>(hi - lo), 0.0);
     const auto first_of = [&](int st) { return fe_->sections()[fe_->section_of(st)].first_station; };
@@ -557,18 +585,24 @@ class FeModel final : public CatenaryModel {
       const std::size_t sec = fe_->section_of(st);
       return sec + 1 < fe_->sections().size() ? fe_->sections()[sec + 1].first_station : fe_->stations();
     };
+    const std::vector<double>& xs = fe_->station_x_m();
     const double layer = kLayerShare * reach_m_;
     if (lo > first_of(lo))
-      FeWindow<B>::add_layer(eta, lo, xs, lo, std::min(end_of(lo), hi), x_lo, layer, kAbsorbing_1_s);
+      FeWindow<B>::add_layer(eta, lo, xs, lo, std::min(end_of(lo), hi), p.x_lo, layer, kAbsorbing_1_s);
     if (hi < end_of(hi - 1))
-      FeWindow<B>::add_layer(eta, lo, xs, std::max(first_of(hi - 1), lo), hi, x_hi, layer, kAbsorbing_1_s);
-    w.placed_front_m = front;
-    w.placed_reached = w.stations;
+      FeWindow<B>::add_layer(eta, lo, xs, std::max(first_of(hi - 1), lo), hi, p.x_hi, layer, kAbsorbing_1_s);
     if (!w.window.place(stepper_.effective(), stepper_.mass(), lo, hi, eta, stepper_.damping_in_effective()))
       throw RunError("the moving window's effective stiffness is not positive definite");
-    // the step's invariant over the new window: wire_effective_load = K_hat u; the held stations'
-    // free solution is their displacement
-    w.window.product(s.wire.data(), s.wire_effective_load.data());
+    w.placed = p.key();
+    // the step's invariant over the new window: wire_effective_load = K_hat u; the held stations
+    // stand still, and are their own free solution
+    if (!kept) w.window.product(s.wire.data(), s.wire_effective_load.data());
+    // (and nothing of them in K_hat u, or in the buffer it swaps with: the same in a copied State)
+    for (std::vector<double>* v : {&s.wire_rate, &s.wire_effective_load, &w.r}) {
+      v->resize(s.wire.size(), 0.0);
+      std::fill(v->begin(), v->begin() + B * lo, 0.0);
+      std::fill(v->begin() + B * hi, v->end(), 0.0);
+    }
     w.u_free = w.u_new = s.wire;
     w.cache.use(&w.window);
     w.coupled.window(lo, hi);

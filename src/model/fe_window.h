@@ -1,11 +1,11 @@
 #pragma once
-// The fe model's moving computational window (run.computed_behind_m, run.computed_ahead_m): a
-// step solves only the stations [lo, hi) around the heads; the line outside is held as it is
-// (no coupling across the window's ends: a fixed end there). At each end an absorbing layer of
+// The fe model's moving computational window (run.moving_window_s): a step solves only the
+// stations [lo, hi) around the heads; the line outside is taken as at rest (no coupling across
+// the window's ends: each end fixed at zero displacement). At each end an absorbing layer of
 // mass-proportional damping, rising from zero inside to its largest at the end, takes up the
-// waves that leave the window, so that a held end does not send them back to the heads. The
-// window moves in whole chunks; each move builds and factors its own effective stiffness (the
-// cost of a few steps, once per chunk).
+// waves that leave the window, so that a fixed end does not send them back to the heads. The
+// window moves in whole steps; each move builds and factors its own effective stiffness (the
+// cost of a few time steps, once per move).
 #include <cmath>
 #include <vector>
 

@@ -84,13 +84,13 @@ RunCost estimate_run_cost(const SceneDesc& s) {
   const double pans = static_cast<double>(std::max<std::size_t>(1, s.pantographs.size()));
   if (r.model == ModelKind::Fe) {
     c.unknowns = mesh + masses;
-    // a moving window steps its share of the line only (its reaches, the heads' spread and the
-    // quarter it moves by)
+    // a moving window steps its share of the line only (0.75 of the reach behind, the reach and
+    // the tenth it moves by ahead, the heads' spread between)
     double share = 1.0;
     if (r.moving_window_s > 0) {
       double spread = 0;
       for (const auto& p : s.pantographs) spread = std::max(spread, std::abs(p.offset_m));
-      share = std::min(1.0, (2.25 * moving_window_reach_m(s) + spread) / line);
+      share = std::min(1.0, (1.85 * moving_window_reach_m(s) + spread) / line);
     }
     c.cpu_s = c.steps * c.unknowns * share * kFeStep_s;
   } else if (r.model == ModelKind::StringModal) {

@@ -743,13 +743,15 @@ std::vector<KeySpec> build_table() {
           .def(num(0.25)));
   // the fe model's moving window (src/model/fe_window.h)
   t.push_back(Key(make("run.moving_window_s", T::Float, "s",
-                       "fe: compute the line only within (c - v) times this behind and ahead of the heads (c the "
-                       "fastest wire's wave speed: the time a wave takes to run from a head to the window's end "
-                       "against it); the rest held as it is, each end an absorbing layer. An approximation.",
+                       "fe: compute the line only from 0.75 (c - v) times this behind the heads to (c - v) times "
+                       "this ahead of them (c the fastest wire's wave speed: the time a wave takes to run from a "
+                       "head to the window's end against it), each end an absorbing layer; the line outside at "
+                       "rest. An approximation (docs/lines.md): 0, the default, computes the whole line; else at "
+                       "least 7 s [A].",
                        set_double(FIELD(s.run.moving_window_s))))
                   .range(0.0, 1000.0)
                   .def(num(0.0))
-                  .note("0: the whole line (exact); else at least 6 s [A]"));
+                  .note("0: the whole line (exact); else at least 7 s [A]"));
   t.push_back(
       Key(make("run.modes", T::Int, "", "Number of string modes (string_modal only).", set_int(FIELD(s.run.modes))))
           .range(1, 100000)

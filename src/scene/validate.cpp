@@ -189,8 +189,9 @@ void cross_check(SceneDesc& s, std::vector<SceneProblem>& problems) {
   if (s.run.moving_window_s > 0 && s.run.moving_window_s < kLeastMovingWindow_s)
     problem("run.moving_window_s", fmt(s.run.moving_window_s) + " s is shorter than the least moving window, " +
                                        fmt(kLeastMovingWindow_s) +
-                                       " s [A] (shorter ones moved a statistic by more than 1 % against the whole "
-                                       "line: docs/lines.md); give at least that, or 0 for the whole line");
+                                       " s [A] (6 s moved a statistic by more than 1 % against the whole line on "
+                                       "the shipped lines: docs/lines.md); give at least that, or 0 for the whole "
+                                       "line");
 
   // each section's own tensions: one per section
   for (const auto& [key, list] :

@@ -83,6 +83,35 @@ TEST_CASE("step: a copied State resumes bit for bit (checkpoint and restart), on
   }
 }
 
+TEST_CASE("step: a copied State resumes bit for bit with the fe model's moving window") {
+  // 16 spans of 60 m at 300 km/h, the window 0.75 x 273 m behind and 273 m ahead: it cuts the line
+  // at both ends and moves every 27 m; the copy is taken between two moves and resumes there
+  auto line = [](const char* window_s) {
+    return build_model(
+        load_scene(wwtest::scene_path("en50318_2002_300.toml"), {{"run.model", "\"fe\"", ""},
+                                                                 {"catenary.span_count", "16", ""},
+                                                                 {"run.start_m", "300.0", ""},
+                                                                 {"run.end_m", "600.0", ""},
+                                                                 {"analysis.window_start_m", "300.0", ""},
+                                                                 {"analysis.window_end_m", "600.0", ""},
+                                                                 {"run.moving_window_s", window_s, ""}}));
+  };
+  const Model m = line("7.0");
+  State s = initial_state(m);
+  for (int k = 0; k < 1000; ++k) step(m, s);
+  State checkpoint = s;
+  for (int k = 0; k < 1500; ++k) {
+    step(m, s);
+    step(m, checkpoint);
+  }
+  CHECK(same_value(s, checkpoint));
+  // and the window did cut the line: the whole line's run differs
+  const Model whole = line("0.0");
+  State w = initial_state(whole);
+  for (int k = 0; k < 2500; ++k) step(whole, w);
+  CHECK(w.wire != s.wire);
+}
+
 TEST_CASE("step: a caller's force on the head acts exactly as the same aerodynamic uplift") {
   // two models that differ only in the aerodynamic force on the head (c0 + dF), stepped from the
   // same state: the one without it but with the caller's dF follows the other to round-off

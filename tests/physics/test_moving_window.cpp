@@ -220,7 +220,7 @@ TEST_CASE("moving window: too short a window, and a model without one, are locat
   };
   for (const Bad& b : {
            Bad{wwtest::simple_scene(16, "[run]\nmodel = \"fe\"\nmoving_window_s = 3.0\n"),
-               "3 s is shorter than the least moving window, 6 s [A]"},
+               "3 s is shorter than the least moving window, 7 s [A]"},
            Bad{wwtest::simple_scene(16, "[run]\nmodel = \"stiffness\"\nmoving_window_s = 7.0\n"),
                "the stiffness model has no moving window"},
        }) {

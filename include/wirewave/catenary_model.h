@@ -123,6 +123,11 @@ struct StaticDeviation {
 std::shared_ptr<const CatenaryModel> make_stiffness_model(const std::shared_ptr<const StaticCatenary>& statics,
                                                           const std::vector<int>& window_supports,
                                                           StaticDeviation as_built = {});
+/// The stiffness model on a line of several tension sections (docs/lines.md): each head on the
+/// wires within its reach, the ones it lifts to under its static force sharing it.
+std::shared_ptr<const CatenaryModel> make_stiffness_line_model(const SceneDesc& scene,
+                                                               const std::shared_ptr<const StaticCatenary>& statics,
+                                                               const std::vector<int>& window_supports);
 std::shared_ptr<const CatenaryModel> make_string_modal_model(const SceneDesc& scene,
                                                              const std::shared_ptr<const StaticCatenary>& statics,
                                                              double dt, const std::vector<double>& window_x_m);

@@ -43,9 +43,15 @@ class StaticCatenary {
   double elasticity_at(double x_m) const;
 
   /// Contact-wire uplift at every station under a unit upward force at station `s` [m/N]
-  /// (one block solve; by symmetry also the uplift at s for a unit force at each station). Not on a
-  /// line of several tension sections (logic_error: the stiffness model refuses those).
-  std::vector<double> influence_line(int station) const;
+  /// (one block solve; by symmetry also the uplift at s for a unit force at each station). On a
+  /// line of several tension sections: of section `section`'s contact wire (-1: the running wire's
+  /// at the station), under the force on that wire, at every station within its span (0 beyond).
+  std::vector<double> influence_line(int station, int section = -1) const;
+
+  /// The tension sections' count (1 without overlaps), and section k's contact-wire elasticity at
+  /// x along the line, that section alone [m/N] (0 outside its span).
+  std::size_t sections() const;
+  double section_elasticity_at(std::size_t k, double x_m) const;
 
   /// The full stiffness matrix, dense, for tests on small scenes (6 unknowns per station).
   std::vector<double> dense_stiffness(int* n_out) const;

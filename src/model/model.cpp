@@ -143,11 +143,11 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
                             " model has no form-finding (its wire is level at the design height), so \"" +
                             name_of(scene.catenary.supports.form_finding) +
                             "\" would change nothing: it runs with \"fe\""});
-  if (!fe && scene.catenary.overlaps.any())
+  if (string && scene.catenary.overlaps.any())
     problems.push_back({location_of(scene, "catenary.overlaps.start_spans"), "catenary.overlaps.start_spans",
-                        std::string("the ") + name_of(kind) + " model runs one tension section (" +
-                            (string ? "the paper's string between two anchors" : "one wire's elasticity") +
-                            "): a line of several sections with overlaps runs with \"fe\""});
+                        std::string("the ") + name_of(kind) +
+                            " model runs one tension section (the paper's string between two anchors): a line of "
+                            "several sections with overlaps runs with \"fe\" or \"stiffness\""});
   if (!fe && scene.run.moving_window_s > 0)
     problems.push_back({location_of(scene, "run.moving_window_s"), "run.moving_window_s",
                         std::string("the ") + name_of(kind) +
@@ -175,7 +175,9 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
       m.catenary_ = make_string_modal_model(scene, m.statics_, m.time_step_s_, window_x);
       break;
     case ModelKind::Stiffness:
-      m.catenary_ = make_stiffness_model(m.statics_, m.window_supports_, as_built_deviation(scene));
+      m.catenary_ = scene.catenary.overlaps.any()
+                        ? make_stiffness_line_model(scene, m.statics_, m.window_supports_)
+                        : make_stiffness_model(m.statics_, m.window_supports_, as_built_deviation(scene));
       break;
   }
   m.catenary_->line_facts(m.line_);

@@ -61,8 +61,10 @@ Mesh build_mesh(const SceneDesc& s) {
 
 struct StaticCatenary::Impl {
   Mesh mesh;
-  bool sections = false;  // a line of several tension sections: elasticity only
-  BlockTridiag<B> K;      // by station; absent or fixed unknowns are identity rows
+  bool sections = false;  // a line of several tension sections: each section's statics alone
+  std::vector<TensionSection> tension;
+  std::vector<StaticCatenary> section;
+  BlockTridiag<B> K;  // by station; absent or fixed unknowns are identity rows
   std::vector<std::array<bool, kLocalDofs>> active;
   std::vector<double> e;  // elasticity per station
   int dofs = 0;
@@ -81,13 +83,15 @@ StaticCatenary::StaticCatenary(const SceneDesc& s) : impl_(std::make_unique<Impl
       const TensionSection& t = sections[k];
       SceneDesc own = s;
       own.catenary = s.catenary.section_catenary(t);
-      const StaticCatenary sub(own);
+      StaticCatenary sub(own);
       m.dofs += sub.dofs();
       for (std::size_t i = 0; i < m.mesh.x_m.size(); ++i) {
         const double x = m.mesh.x_m[i];
         if (running_section(sections, x) == k) m.e[i] = sub.elasticity_at(x - t.start_m);
       }
+      m.section.push_back(std::move(sub));
     }
+    m.tension = sections;
     return;
   }
   const CatenaryTopology topo = build_topology(s);
@@ -136,9 +140,48 @@ double StaticCatenary::elasticity_at(double x_m) const {
   return (1 - t) * impl_->e[i] + t * impl_->e[j];
 }
 
-std::vector<double> StaticCatenary::influence_line(int station) const {
+std::size_t StaticCatenary::sections() const { return impl_->sections ? impl_->section.size() : 1; }
+
+double StaticCatenary::section_elasticity_at(std::size_t k, double x_m) const {
   const Impl& m = *impl_;
-  if (m.sections) throw std::logic_error("influence_line: a line of several tension sections has one per section");
+  if (!m.sections) return elasticity_at(x_m);
+  return m.section[k].elasticity_at(x_m - m.tension[k].start_m);
+}
+
+std::vector<double> StaticCatenary::influence_line(int station, int section) const {
+  const Impl& m = *impl_;
+  if (m.sections) {
+    // the section's own influence line at the station (between its two stations around it when
+    // the line's station is not one of its own), on every station of the line within its span
+    const double x = m.mesh.x_m[static_cast<std::size_t>(station)];
+    const std::size_t k = section < 0 ? running_section(m.tension, x) : static_cast<std::size_t>(section);
+    const StaticCatenary& sub = m.section[k];
+    const auto& sx = sub.mesh().x_m;
+    const double local = x - m.tension[k].start_m;
+    std::vector<double> u(m.mesh.x_m.size(), 0.0);
+    if (local <= sx.front() || local >= sx.back()) return u;
+    const int r = station_of(sx, local);
+    std::vector<double> g = sub.influence_line(r);
+    if (std::abs(sx[static_cast<std::size_t>(r)] - local) > 1e-9) {
+      const std::vector<double> g0 = sub.influence_line(r - 1);
+      const double a = (local - sx[static_cast<std::size_t>(r - 1)]) /
+                       (sx[static_cast<std::size_t>(r)] - sx[static_cast<std::size_t>(r - 1)]);
+      for (std::size_t j = 0; j < g.size(); ++j) g[j] = (1 - a) * g0[j] + a * g[j];
+    }
+    for (std::size_t j = 0; j < u.size(); ++j) {
+      const double lj = m.mesh.x_m[j] - m.tension[k].start_m;
+      if (lj < sx.front() || lj > sx.back()) continue;
+      auto it = std::upper_bound(sx.begin(), sx.end(), lj);
+      if (it == sx.end()) {
+        u[j] = g.back();
+        continue;
+      }
+      const std::size_t hi = static_cast<std::size_t>(it - sx.begin()), lo = hi - 1;
+      const double t = (lj - sx[lo]) / (sx[hi] - sx[lo]);
+      u[j] = (1 - t) * g[lo] + t * g[hi];
+    }
+    return u;
+  }
   const int n = m.K.stations();
   std::vector<double> x(static_cast<std::size_t>(n * B), 0.0);
   if (m.active[station][CW_W]) x[static_cast<std::size_t>(station * B + CW_W)] = 1.0;

@@ -1,9 +1,12 @@
 // The stiffness model (scene-format.md): every pantograph runs on the spring k_w(x) = 1/e(x),
 // in series with the contact spring, at its moving position; contact is lost when it would pull.
 // The wire's answer is quasi-static: uplift e(x) F under the head, G(x_s, x) F at the supports.
+// On a line of several tension sections the head meets every wire within its reach: see Wires.
 #include <algorithm>
+#include <cmath>
 
 #include "assembly.h"
+#include "fe_line.h"
 #include "wirewave/catenary_model.h"
 
 namespace wirewave {
@@ -20,17 +23,56 @@ double interpolate(const std::vector<double>& xs, const std::vector<double>& ys,
   return (1 - t) * ys[i] + t * ys[j];
 }
 
+// The wires a head meets at x on a line of several tension sections: each wire within reach at
+// its static height z_k (form-found) with its own elasticity e_k. A head pushing up with force F
+// lifts the lowest wire by y and touches another once y reaches its height above the lowest, so
+// F = sum_k max(0, y - (z_k - z_min)) / e_k: piecewise linear in y, solved here. The run's spring
+// is the secant y / F at the pantograph's static force (the stiffness model is linear); the
+// force F of each step is shared by that law (the shares sum to F).
+struct Wires {
+  std::vector<double> z, e;  // per section: static height [m], elasticity [m/N] (e 0: out of reach)
+  double z_min = 0;
+
+  // the lowest wire's uplift under an upward force F >= 0 [m]
+  double uplift(double F) const {
+    // the wires in order of their height: add each one's stiffness once y reaches it
+    std::vector<std::pair<double, double>> by_height;  // gap above the lowest, stiffness
+    for (std::size_t k = 0; k < z.size(); ++k)
+      if (e[k] > 0) by_height.emplace_back(z[k] - z_min, 1 / e[k]);
+    std::sort(by_height.begin(), by_height.end());
+    double k_sum = 0, f_at = 0;  // stiffness of the wires touched, force at the current gap
+    for (std::size_t j = 0; j < by_height.size(); ++j) {
+      k_sum += by_height[j].second;
+      const double next = j + 1 < by_height.size() ? by_height[j + 1].first : 1e300;
+      const double f_next = f_at + k_sum * (next - by_height[j].first);
+      if (F <= f_next) return by_height[j].first + (F - f_at) / k_sum;
+      f_at = f_next;
+    }
+    return 0.0;
+  }
+  // wire k's share of the force F
+  double share(std::size_t k, double F) const {
+    if (e[k] <= 0 || F <= 0) return 0.0;
+    return std::max(0.0, uplift(F) - (z[k] - z_min)) / e[k];
+  }
+};
+
 class StiffnessModel final : public CatenaryModel {
  public:
   StiffnessModel(std::shared_ptr<const StaticCatenary> statics, const std::vector<int>& window_supports,
-                 StaticDeviation as_built)
-      : statics_(std::move(statics)), as_built_(std::move(as_built)) {
-    // influence lines of the steady arms in the window (one block solve each)
-    for (int station : window_supports) influence_.push_back(statics_->influence_line(station));
+                 StaticDeviation as_built, std::shared_ptr<const FeLine> line = nullptr)
+      : statics_(std::move(statics)), as_built_(std::move(as_built)), line_(std::move(line)) {
+    // influence lines of the steady arms in the window (one block solve each; on a line of several
+    // sections, of the running wire there)
+    for (int station : window_supports) {
+      influence_.push_back(statics_->influence_line(station));
+      if (line_) support_section_.push_back(line_->owner_at(statics_->mesh().x_m[static_cast<std::size_t>(station)]));
+    }
   }
 
   const char* name() const override { return "stiffness"; }
   Coupling coupling() const override { return Coupling::PerHead; }
+  int contact_wires() const override { return line_ ? static_cast<int>(line_->sections().size()) : 1; }
   int dofs() const override { return statics_->dofs(); }
   const std::vector<double>& field_x_m() const override { return statics_->mesh().x_m; }
   std::string divergence_remedy(const Model&) const override {
@@ -39,6 +81,13 @@ class StiffnessModel final : public CatenaryModel {
   void line_facts(LineFacts& line) const override {
     line.station_x_m = statics_->mesh().x_m;
     line.unknowns = "catenary";
+    if (line_) {  // the sections' form-found wires, as fe has them
+      line.contact_height_m = line_->field_contact_height_m();
+      line.design_contact_height_m = line_->field_design_contact_height_m();
+      line.second_contact_height_m = line_->second_contact_height_m();
+      line.form_found = true;
+      return;
+    }
     if (!as_built_.height_m.empty()) {
       line.contact_height_m = as_built_.height_m;
       line.design_contact_height_m = as_built_.design_height_m;
@@ -61,6 +110,7 @@ class StiffnessModel final : public CatenaryModel {
       s.chains[i] = m.chain(i)->equilibrium(contact(m, i, 0));
       s.contact_force_N[i] = s.chains[i].contact_force_N;
     }
+    share_forces(m, s);
   }
 
   void contacts(const Model& m, State& s, std::size_t i, ContactPoint& now, ContactPoint& next) const override {
@@ -72,22 +122,25 @@ class StiffnessModel final : public CatenaryModel {
   void commit(const Model& m, State& s, const std::vector<double>&) const override {
     for (std::size_t i = 0; i < s.chains.size(); ++i)
       if (m.chain(i)) s.contact_force_N[i] = s.chains[i].contact_force_N;
+    share_forces(m, s);
   }
 
   // strain energy of the quasi-static wire under the heads, sum e F^2 / 2 (no kinetic part)
   double energy_J(const Model& m, const State& s) const override {
     double e = 0;
     for (std::size_t i = 0; i < s.contact_force_N.size(); ++i)
-      e += 0.5 * statics_->elasticity_at(m.position_at_step_m(i, s.step)) * s.contact_force_N[i] * s.contact_force_N[i];
+      e += 0.5 * compliance_at(m, i, s.step) * s.contact_force_N[i] * s.contact_force_N[i];
     return e;
   }
 
   // the head's displacement is measured from the wire's static height (as built)
   double head_reference_m(const Model& m, const State& s, std::size_t i) const override {
+    if (line_) return wires_at(m.position_at_step_m(i, s.step)).z_min;
     return static_height_at(m.position_at_step_m(i, s.step));
   }
 
   double wire_uplift_at_head_m(const Model& m, const State& s, std::size_t i) const override {
+    if (line_) return wires_at(m.position_at_step_m(i, s.step)).uplift(std::max(0.0, s.contact_force_N[i]));
     return statics_->elasticity_at(m.position_at_step_m(i, s.step)) * s.contact_force_N[i];
   }
 
@@ -97,7 +150,7 @@ class StiffnessModel final : public CatenaryModel {
     for (std::size_t j = 0; j < influence_.size(); ++j) {
       double u = 0.0;
       for (std::size_t i = 0; i < s.contact_force_N.size(); ++i)
-        u += interpolate(xs, influence_[j], m.position_at_step_m(i, s.step)) * s.contact_force_N[i];
+        u += interpolate(xs, influence_[j], m.position_at_step_m(i, s.step)) * force_on(s, i, j);
       out[j] = u;
     }
   }
@@ -107,6 +160,10 @@ class StiffnessModel final : public CatenaryModel {
   void field(const Model& m, const State& s, WireSnapshot& w) const override {
     const auto& xs = statics_->mesh().x_m;
     w.contact_m.assign(xs.size(), 0.0);
+    if (line_) {
+      line_field(m, s, w);
+      return;
+    }
     for (std::size_t i = 0; i < s.contact_force_N.size(); ++i) {
       const double x = m.position_at_step_m(i, s.step);
       if (x <= xs.front() || x >= xs.back()) continue;
@@ -122,7 +179,74 @@ class StiffnessModel final : public CatenaryModel {
  private:
   std::shared_ptr<const StaticCatenary> statics_;
   StaticDeviation as_built_;
+  std::shared_ptr<const FeLine> line_;          // a line of several sections: its wires' heights
   std::vector<std::vector<double>> influence_;  // [window support][station] uplift per newton [m/N]
+  std::vector<std::size_t> support_section_;    // a line of several sections: each window support's section
+
+  // the wires a head meets at x (a line of several sections)
+  Wires wires_at(double x_m) const {
+    Wires w;
+    const std::size_t n = line_->sections().size();
+    w.z.assign(n, 0.0);
+    w.e.assign(n, 0.0);
+    w.z_min = 1e300;
+    for (std::size_t k = 0; k < n; ++k)
+      if (line_->in_reach(k, x_m)) {
+        w.z[k] = line_->contact_height_at(k, x_m);
+        w.e[k] = statics_->section_elasticity_at(k, x_m);
+        if (w.e[k] > 0) w.z_min = std::min(w.z_min, w.z[k]);
+      }
+    if (w.z_min > 1e299) w.z_min = line_->contact_height_at(line_->owner_at(x_m), x_m);
+    return w;
+  }
+
+  // the wire's compliance under pantograph i at step k: e(x), or on a line of several sections
+  // the secant y / F of the wires it meets at its static force
+  double compliance_at(const Model& m, std::size_t i, long k) const {
+    const double x = m.position_at_step_m(i, k);
+    if (!line_) return statics_->elasticity_at(x);
+    const double f0 = std::max(1.0, m.pantographs()[i].static_force_N);
+    return wires_at(x).uplift(f0) / f0;
+  }
+
+  // each pantograph's force on each section's wire (a line of several sections)
+  void share_forces(const Model& m, State& s) const {
+    if (!line_) return;
+    const std::size_t n = line_->sections().size();
+    s.contact_wire_force_N.assign(s.contact_force_N.size() * n, 0.0);
+    for (std::size_t i = 0; i < s.contact_force_N.size(); ++i) {
+      const Wires w = wires_at(m.position_at_step_m(i, s.step));
+      for (std::size_t k = 0; k < n; ++k) s.contact_wire_force_N[i * n + k] = w.share(k, s.contact_force_N[i]);
+    }
+  }
+
+  // pantograph i's force on the wire of window support j
+  double force_on(const State& s, std::size_t i, std::size_t j) const {
+    if (!line_) return s.contact_force_N[i];
+    return s.contact_wire_force_N[i * line_->sections().size() + support_section_[j]];
+  }
+
+  // the wire field on a line of several sections: each station's running wire under the heads'
+  // shares of their forces on it
+  void line_field(const Model& m, const State& s, WireSnapshot& w) const {
+    const auto& xs = statics_->mesh().x_m;
+    const std::size_t n = line_->sections().size();
+    for (std::size_t i = 0; i < s.contact_force_N.size(); ++i) {
+      const double x = m.position_at_step_m(i, s.step);
+      if (x <= xs.front() || x >= xs.back()) continue;
+      const int r = static_cast<int>(std::upper_bound(xs.begin(), xs.end(), x) - xs.begin());
+      const double a = (x - xs[static_cast<std::size_t>(r - 1)]) /
+                       (xs[static_cast<std::size_t>(r)] - xs[static_cast<std::size_t>(r - 1)]);
+      for (std::size_t k = 0; k < n; ++k) {
+        const double f = s.contact_wire_force_N[i * n + k];
+        if (f == 0) continue;
+        const auto g0 = statics_->influence_line(r - 1, static_cast<int>(k));
+        const auto g1 = statics_->influence_line(r, static_cast<int>(k));
+        for (std::size_t j = 0; j < xs.size(); ++j)
+          if (line_->owner_at(xs[j]) == k) w.contact_m[j] += f * ((1 - a) * g0[j] + a * g1[j]);
+      }
+    }
+  }
 
   // the wire's static height at x: the design's level line (0) set off by the as-built deviation,
   // interpolated as the finite elements do (Hermite, on heights and slopes)
@@ -134,8 +258,8 @@ class StiffnessModel final : public CatenaryModel {
   // the contact point of pantograph i at step k: quasi-static wire, no free motion
   ContactPoint contact(const Model& m, std::size_t i, long k) const {
     ContactPoint c;
-    c.wire_free_m = static_height_at(m.position_at_step_m(i, k));
-    c.compliance_m_N = statics_->elasticity_at(m.position_at_step_m(i, k));
+    c.wire_free_m = line_ ? wires_at(m.position_at_step_m(i, k)).z_min : static_height_at(m.position_at_step_m(i, k));
+    c.compliance_m_N = compliance_at(m, i, k);
     c.penalty_N_m = m.scene().contact_stiffness_N_m;
     c.head_force_N = m.pantographs()[i].aero_force_N(m.scene().run.speed_kmh);
     return c;
@@ -148,6 +272,13 @@ std::shared_ptr<const CatenaryModel> make_stiffness_model(const std::shared_ptr<
                                                           const std::vector<int>& window_supports,
                                                           StaticDeviation as_built) {
   return std::make_shared<const StiffnessModel>(statics, window_supports, std::move(as_built));
+}
+
+std::shared_ptr<const CatenaryModel> make_stiffness_line_model(const SceneDesc& scene,
+                                                               const std::shared_ptr<const StaticCatenary>& statics,
+                                                               const std::vector<int>& window_supports) {
+  return std::make_shared<const StiffnessModel>(statics, window_supports, StaticDeviation{},
+                                                std::make_shared<const FeLine>(scene));
 }
 
 }  // namespace wirewave

@@ -523,7 +523,7 @@ std::vector<KeySpec> build_table() {
                        "increasing: the line "
                        "becomes that many + 1 sections, each anchored one span beyond its overlaps, out of the "
                        "pantograph's path (docs/lines.md). Empty: one section whose wires end on the first and "
-                       "last support. fe only.",
+                       "last support. fe and stiffness.",
                        set_array(FIELD(s.catenary.overlaps.start_spans))))
                   .range(1.0, 199.0)
                   .min_size(0)

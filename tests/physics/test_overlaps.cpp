@@ -10,6 +10,8 @@
 #include "fe_free_run.h"
 #include "model/fe_line.h"
 #include "model/fe_stepper.h"
+#include "wirewave/catenary_model.h"
+#include "wirewave/evaluation.h"
 #include "wirewave/render.h"
 #include "wirewave/simulate.h"
 
@@ -224,9 +226,10 @@ TEST_CASE("overlaps: bad overlaps, and what runs one section only, are located e
                "pantograph[1].kind", "a constant-force pantograph (load) on a line with overlaps"},
            Bad{scene("start_spans = [3.0]", "[catenary.hard_spots]\npositions_m = [100.0]\nmasses_kg = [1.0]\n"),
                "catenary.hard_spots.positions_m", "not modelled yet"},
-           Bad{wwtest::simple_scene(16, "[run]\nmodel = \"stiffness\"\n") +
+           Bad{wwtest::simple_scene(16, "[run]\nmodel = \"string_modal\"\n") +
                    "[catenary.overlaps]\nstart_spans = [3.0]\n",
-               "catenary.overlaps.start_spans", "a line of several sections with overlaps runs with \"fe\""},
+               "catenary.overlaps.start_spans",
+               "a line of several sections with overlaps runs with \"fe\" or \"stiffness\""},
        }) {
     INFO(b.text);
     const auto r = wwtest::check_scene_text(b.text, dir, "bad");
@@ -304,6 +307,55 @@ TEST_CASE("overlaps: simulate writes each section's share and droppers; report -
   const std::string html = wwtest::read_file(dir + "/report/index.html");
   CHECK(html.find("<th>tension sections</th><td>2: 1 from support 0 to 7, 2 from support 2 to 9; overlaps of 3 "
                   "spans at 180-360 m (the wires cross at 270 m), rising 200 mm per span [A]") != std::string::npos);
+}
+
+TEST_CASE("overlaps: the stiffness model runs a line of sections on the wires in the head's reach") {
+  // the shipped 300 km/h line on the stiffness model: each wire's share, the force through the
+  // crossings, the overlaps' spans against the plain ones
+  const Model m = build_model(
+      wwtest::shipped_scene("three_sections_300.toml", {"run.model=\"stiffness\"", "run.moving_window_s=0"}));
+  REQUIRE(m.catenary().contact_wires() == 3);
+  const Recording r = simulate(m);
+  const auto& p = r.pantographs[0];
+  REQUIRE(p.section_contact_force_N.size() == 3);
+  double worst_sum = 0, worst_jump = 0, both = 0, crossing_1 = 0, crossing_2 = 0;
+  for (std::size_t k = 0; k < p.position_m.size(); ++k) {
+    const double a = p.section_contact_force_N[0][k], b = p.section_contact_force_N[1][k],
+                 c = p.section_contact_force_N[2][k];
+    worst_sum = std::max(worst_sum, std::abs(a + b + c - p.contact_force_N[k]));
+    if (k > 0) worst_jump = std::max(worst_jump, std::abs(p.contact_force_N[k] - p.contact_force_N[k - 1]));
+    if (a > 0 && b > 0) both += 1;
+    // at the crossing of overlap 1 (the middle of span 7: 450 m) both wires at one height
+    if (std::abs(p.position_m[k] - 450.0) < 0.05) crossing_1 = std::abs(a - b) / (a + b);
+    if (std::abs(p.position_m[k] - 1110.0) < 0.05) crossing_2 = std::abs(b - c) / (b + c);
+  }
+  INFO("shares off the force by " << worst_sum << " N; largest change between samples " << worst_jump
+                                  << " N; on two wires in " << both
+                                  << " samples; at the crossings the shares differ by " << crossing_1 << " and "
+                                  << crossing_2 << " of their sum");
+  // the shares are the force (the piecewise law solved exactly: round-off)
+  CHECK(worst_sum < 1e-9 * 200);
+  // no jump where the running wire changes: a sample's change stays that of plain spans (a
+  // pantograph at 300 km/h moves 8 cm per sample; measured 2.8 N)
+  CHECK(worst_jump < 10.0);
+  // both wires carry over a stretch of the middle span (each wire's elasticity: the two sections
+  // are not mirror images, so near-equal, not equal, at the crossing)
+  CHECK(both > 50);
+  CHECK(crossing_1 < 0.05);
+  CHECK(crossing_2 < 0.05);
+  // the transfer spans vary more than the plain ones, as on fe
+  const Evaluation e = evaluate(m, r);
+  double plain = 0, middle = 1e300;
+  for (const auto& s : e.metrics.pantographs[0].spans) {
+    if (s.span == 7 || s.span == 18)
+      middle = std::min(middle, s.std_force_N);
+    else if (s.span < 6 || (s.span > 9 && s.span < 17) || s.span > 20)
+      plain = std::max(plain, s.std_force_N);
+  }
+  INFO("sd: plain spans up to " << plain << " N, the overlaps' middle spans from " << middle << " N");
+  CHECK(middle > 1.2 * plain);
+  // the run ends on the third section's wire alone
+  CHECK(p.section_contact_force_N[2].back() == Approx(p.contact_force_N.back()));
 }
 
 TEST_CASE("overlaps: the renderer draws the other section's wires where two run side by side") {

@@ -5,6 +5,7 @@ with 0 (the whole line), and every statistic of metrics.json compared. Prints a 
 (docs/lines.md keeps the one measured last) and exits 1 if a statistic moved by more than 1 %.
 
     scripts/window_accuracy.py [build/wirewave] [--window-s T]
+    scripts/window_accuracy.py --scene FILE [--set KEY=VALUE]... [--window-s T]   (one scene of yours)
 
 A statistic's relative change is |window - whole| / |whole|; one whose whole-line value is 0 (no
 contact loss, no arcing) is compared absolutely, and shown as "0 / 0" when both are 0."""
@@ -16,11 +17,19 @@ import tempfile
 
 root = pathlib.Path(__file__).resolve().parent.parent
 args = sys.argv[1:]
-window = []
-if "--window-s" in args:
-    i = args.index("--window-s")
-    window = [f"run.moving_window_s={args[i + 1]}"]
-    del args[i:i + 2]
+window, scene_file, sets = [], None, []
+while "--window-s" in args or "--scene" in args or "--set" in args:
+    for flag in ("--window-s", "--scene", "--set"):
+        if flag in args:
+            i = args.index(flag)
+            value = args[i + 1]
+            del args[i:i + 2]
+            if flag == "--window-s":
+                window = [f"run.moving_window_s={value}"]
+            elif flag == "--scene":
+                scene_file = pathlib.Path(value).resolve()
+            else:
+                sets.append(value)
 exe = pathlib.Path(args[0] if args else root / "build" / "wirewave")
 # (label, scene, extra --set overrides)
 CASES = [
@@ -33,12 +42,15 @@ CASES = [
     ("three_sections_300_double at 250 km/h", "three_sections_300_double", ["run.speed_kmh=250"]),
     ("stitched_three_sections_350 at 250 km/h", "stitched_three_sections_350", ["run.speed_kmh=250"]),
 ]
+if scene_file:
+    CASES = [(scene_file.name, str(scene_file), sets)]
 KEYS = ["mean_force_N", "std_force_N", "stat_max_force_N", "stat_min_force_N", "max_force_N", "min_force_N",
         "contact_loss_percent", "arcing_percent", "max_support_uplift_m"]
 
 
 def run(scene, sets, out):
-    cmd = [str(exe), "simulate", "-q", str(root / "scenes" / f"{scene}.toml"), "-o", str(out)]
+    path = scene if scene.endswith(".toml") else str(root / "scenes" / f"{scene}.toml")
+    cmd = [str(exe), "simulate", "-q", path, "-o", str(out)]
     for s in sets:
         cmd += ["--set", s]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)

@@ -23,7 +23,8 @@ struct LineFacts {
   /// Stations of the wire field and of the support indices below [m].
   std::vector<double> station_x_m;
   /// Static contact-wire height at each station, as built [m]: fe's form-found line; stiffness's
-  /// level design line set off by the as-built deviations, when the scene has them; else empty.
+  /// level design line set off by the as-built deviations, when the scene has them (on a line of
+  /// several tension sections its running wire's design line, the overlaps' rise in it); else empty.
   std::vector<double> contact_height_m;
   /// The same for the line as designed [m] (empty when contact_height_m is).
   std::vector<double> design_contact_height_m;
@@ -43,7 +44,7 @@ struct LineFacts {
     bool on_stitch_wire = false;    ///< hangs from the stitch wire, not the messenger (fe)
     int section = 0;                ///< its tension section (fe on a line with overlaps), 0-based
   };
-  /// A line with overlaps (fe): the static height of the other section's contact wire at each
+  /// A line with overlaps (fe, stiffness): the static height of the other section's contact wire at each
   /// station where two run side by side (NaN where there is one) [m]; else empty.
   std::vector<double> second_contact_height_m;
   /// Droppers whose forces the model computes (fe, string_modal); empty for stiffness.

@@ -17,7 +17,7 @@ struct PantographTrace {
   std::vector<double> wire_uplift_m;        ///< contact-wire uplift at the contact point [m]
   /// A head of two strips: each strip's share of contact_force_N [N] (empty otherwise).
   std::array<std::vector<double>, 2> strip_contact_force_N;
-  /// A line of several tension sections (fe): each section's contact wire's share of
+  /// A line of several tension sections (fe, stiffness): each section's contact wire's share of
   /// contact_force_N, one list per section [N] (empty otherwise).
   std::vector<std::vector<double>> section_contact_force_N;
 };

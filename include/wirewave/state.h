@@ -77,7 +77,7 @@ struct State {
   // the pantographs, scene order
   std::vector<ChainState> chains;       ///< per pantograph; empty vectors for a constant force
   std::vector<double> contact_force_N;  ///< per pantograph, at t_k [N] (a constant force: its value)
-  /// fe on a line of several tension sections: each section's contact wire's share of each
+  /// A line of several tension sections (fe, stiffness): each section's contact wire's share of each
   /// pantograph's force, pantograph i's on section k at i * sections + k [N]; else empty.
   std::vector<double> contact_wire_force_N;
   /// Per pantograph, per mass (head first): a force a caller adds for the next step [N, upward],

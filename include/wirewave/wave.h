@@ -18,11 +18,12 @@ struct WaveFacts {
 /// Wave speed of a wire, sqrt(T/m) [m/s].
 double wave_speed_m_s(const WireDesc& wire);
 
-/// The fe model's moving window's reach behind and ahead of the heads [m]: (c - v) x
-/// run.moving_window_s, c the fastest wave speed of any wire of any tension section (the waves
-/// that run ahead of a head and those a held end would send back to it both move at c - v
-/// against it); 0 without a window.
+/// The fe model's moving window's reach ahead of the heads [m]: (c - v) x run.moving_window_s, c
+/// the fastest wave speed of any wire of any tension section (the waves that run ahead of a head
+/// and those an end would send back to it both move at c - v against it); 0 without a window.
+/// Behind the heads it reaches kMovingWindowBehindShare of that.
 double moving_window_reach_m(const SceneDesc& scene);
+inline constexpr double kMovingWindowBehindShare = 0.75;
 
 /// The wave relations of a scene at its run speed.
 WaveFacts wave_facts(const SceneDesc& scene);

@@ -7,6 +7,7 @@
 #include "wirewave/metrics.h"
 #include "wirewave/output.h"
 #include "wirewave/simulate.h"
+#include "wirewave/wave.h"
 
 namespace wirewave::cli {
 
@@ -34,6 +35,11 @@ int simulate_cmd(const SimulateArgs& args) {
               m.duration_s() / std::max(rec.wall_time_s, 1e-9));
   std::printf("window %.1f-%.1f m, force low-passed at %.0f Hz\n", scene.analysis.window_start_m,
               scene.analysis.window_end_m, scene.analysis.lowpass_hz);
+  if (scene.run.moving_window_s > 0)
+    std::printf(
+        "moving window (an approximation, docs/lines.md): the line computed from %.0f m behind the heads to "
+        "%.0f m ahead of them\n",
+        kMovingWindowBehindShare * moving_window_reach_m(scene), moving_window_reach_m(scene));
   std::printf("%-12s %8s %8s %9s %9s %8s %8s %7s %10s\n", "pantograph", "Fm [N]", "sd [N]", "Fm+3sd", "Fm-3sd",
               "max [N]", "min [N]", "loss %", "uplift mm");
   for (const auto& p : mt.pantographs)

@@ -109,6 +109,7 @@ std::string metrics_json(const Model& m, const Recording& rec, const Evaluation&
     << ", \"window_end_m\": " << num(m.scene().analysis.window_end_m)
     << ", \"moving_window_s\": " << num(m.scene().run.moving_window_s)
     << ", \"moving_window_reach_m\": " << num(moving_window_reach_m(m.scene()))
+    << ", \"moving_window_behind_m\": " << num(kMovingWindowBehindShare * moving_window_reach_m(m.scene()))
     << ",\n          \"lowpass\": {\"cutoff_hz\": " << num(m.scene().analysis.lowpass_hz)
     << ", \"filter\": \"Butterworth order 4, forward-backward (zero phase, -6 dB at cut-off)\"}},\n";
   o << "  \"catenary\": {\"wave_speed_m_s\": " << num(w.contact_wave_speed_m_s)

@@ -531,7 +531,8 @@ class FeModel final : public CatenaryModel {
   // outputs and stand still. The constants [A]: measured on the shipped three-section lines
   // (docs/lines.md); the statistics hardly move with kAbsorbing_1_s from 5 to 100 and grow
   // worse with longer layers (they damp the waves running ahead of a head that it meets).
-  static constexpr double kLayerShare = 0.3, kAbsorbing_1_s = 30.0, kMoveShare = 0.1, kBehindShare = 0.75;
+  static constexpr double kLayerShare = 0.3, kAbsorbing_1_s = 30.0, kMoveShare = 0.1,
+                          kBehindShare = kMovingWindowBehindShare;
 
   // where the window is at step k, a function of k alone (so a copied State, whose scratch
   // starts empty, places it as the run did): the stretch the front has run since step 0 in whole

@@ -138,11 +138,10 @@ Model build_model(const SceneDesc& scene, const RunBudget& budget) {
                                    "take the whole wire's stiffness: two strips run with \"fe\""});
     }
   if (!fe && scene.catenary.supports.form_finding != SupportCondition::Held)
-    problems.push_back({location_of(scene, "catenary.supports.form_finding"), "catenary.supports.form_finding",
-                        std::string("the ") + name_of(kind) +
-                            " model has no form-finding (its wire is level at the design height), so \"" +
-                            name_of(scene.catenary.supports.form_finding) +
-                            "\" would change nothing: it runs with \"fe\""});
+    problems.push_back(
+        {location_of(scene, "catenary.supports.form_finding"), "catenary.supports.form_finding",
+         std::string("the ") + name_of(kind) + " model has no form-finding (its wire is at its design heights), so \"" +
+             name_of(scene.catenary.supports.form_finding) + "\" would change nothing: it runs with \"fe\""});
   if (string && scene.catenary.overlaps.any())
     problems.push_back({location_of(scene, "catenary.overlaps.start_spans"), "catenary.overlaps.start_spans",
                         std::string("the ") + name_of(kind) +

@@ -90,7 +90,7 @@ RunCost estimate_run_cost(const SceneDesc& s) {
     if (r.moving_window_s > 0) {
       double spread = 0;
       for (const auto& p : s.pantographs) spread = std::max(spread, std::abs(p.offset_m));
-      share = std::min(1.0, (1.85 * moving_window_reach_m(s) + spread) / line);
+      share = std::min(1.0, ((1.1 + kMovingWindowBehindShare) * moving_window_reach_m(s) + spread) / line);
     }
     c.cpu_s = c.steps * c.unknowns * share * kFeStep_s;
   } else if (r.model == ModelKind::StringModal) {

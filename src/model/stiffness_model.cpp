@@ -6,7 +6,6 @@
 #include <cmath>
 
 #include "assembly.h"
-#include "fe_line.h"
 #include "wirewave/catenary_model.h"
 
 namespace wirewave {
@@ -57,10 +56,38 @@ struct Wires {
   }
 };
 
+// A line of several tension sections as the stiffness model sees it: each section's place, reach
+// and design heights (straight between its supports' heights with the overlaps' rise: the
+// one-section model's level design line, raised where a section leaves or arrives).
+struct SectionLine {
+  std::vector<TensionSection> at;
+  std::vector<CatenaryDesc> catenary;
+  std::vector<double> end_m;  // each section's last support [m]
+
+  explicit SectionLine(const CatenaryDesc& c) : at(c.tension_sections()) {
+    const std::vector<double> x = c.support_positions_m();
+    for (const TensionSection& t : at) {
+      catenary.push_back(c.section_catenary(t));
+      end_m.push_back(x[static_cast<std::size_t>(t.last_support)]);
+    }
+  }
+  std::size_t size() const { return at.size(); }
+  bool in_reach(std::size_t k, double x_m) const { return x_m >= at[k].reach_from_m && x_m <= at[k].reach_to_m; }
+  std::size_t owner_at(double x_m) const { return running_section(at, x_m); }
+  double height_at(std::size_t k, double x_m) const { return catenary[k].design_height_m(x_m - at[k].start_m); }
+  // the other section beside the running one at x, between its anchors (-1: none)
+  int beside(double x_m) const {
+    const std::size_t k = owner_at(x_m);
+    for (std::size_t j : {k + 1, k - 1})
+      if (j < at.size() && x_m >= at[j].start_m && x_m <= end_m[j]) return static_cast<int>(j);
+    return -1;
+  }
+};
+
 class StiffnessModel final : public CatenaryModel {
  public:
   StiffnessModel(std::shared_ptr<const StaticCatenary> statics, const std::vector<int>& window_supports,
-                 StaticDeviation as_built, std::shared_ptr<const FeLine> line = nullptr)
+                 StaticDeviation as_built, std::shared_ptr<const SectionLine> line = nullptr)
       : statics_(std::move(statics)), as_built_(std::move(as_built)), line_(std::move(line)) {
     // influence lines of the steady arms in the window (one block solve each; on a line of several
     // sections, of the running wire there)
@@ -72,7 +99,7 @@ class StiffnessModel final : public CatenaryModel {
 
   const char* name() const override { return "stiffness"; }
   Coupling coupling() const override { return Coupling::PerHead; }
-  int contact_wires() const override { return line_ ? static_cast<int>(line_->sections().size()) : 1; }
+  int contact_wires() const override { return line_ ? static_cast<int>(line_->size()) : 1; }
   int dofs() const override { return statics_->dofs(); }
   const std::vector<double>& field_x_m() const override { return statics_->mesh().x_m; }
   std::string divergence_remedy(const Model&) const override {
@@ -81,11 +108,13 @@ class StiffnessModel final : public CatenaryModel {
   void line_facts(LineFacts& line) const override {
     line.station_x_m = statics_->mesh().x_m;
     line.unknowns = "catenary";
-    if (line_) {  // the sections' form-found wires, as fe has them
-      line.contact_height_m = line_->field_contact_height_m();
-      line.design_contact_height_m = line_->field_design_contact_height_m();
-      line.second_contact_height_m = line_->second_contact_height_m();
-      line.form_found = true;
+    if (line_) {  // the sections' design wires: the running one's, and the other beside it
+      for (double x : line.station_x_m) {
+        line.contact_height_m.push_back(line_->height_at(line_->owner_at(x), x));
+        const int j = line_->beside(x);
+        line.second_contact_height_m.push_back(j < 0 ? std::nan("") : line_->height_at(static_cast<std::size_t>(j), x));
+      }
+      line.design_contact_height_m = line.contact_height_m;
       return;
     }
     if (!as_built_.height_m.empty()) {
@@ -110,7 +139,7 @@ class StiffnessModel final : public CatenaryModel {
       s.chains[i] = m.chain(i)->equilibrium(contact(m, i, 0));
       s.contact_force_N[i] = s.chains[i].contact_force_N;
     }
-    share_forces(m, s);
+    share_forces(m, s, s.step);
   }
 
   void contacts(const Model& m, State& s, std::size_t i, ContactPoint& now, ContactPoint& next) const override {
@@ -122,7 +151,7 @@ class StiffnessModel final : public CatenaryModel {
   void commit(const Model& m, State& s, const std::vector<double>&) const override {
     for (std::size_t i = 0; i < s.chains.size(); ++i)
       if (m.chain(i)) s.contact_force_N[i] = s.chains[i].contact_force_N;
-    share_forces(m, s);
+    share_forces(m, s, s.step + 1);  // (the force of t_{k+1}, where the heads are then)
   }
 
   // strain energy of the quasi-static wire under the heads, sum e F^2 / 2 (no kinetic part)
@@ -140,7 +169,7 @@ class StiffnessModel final : public CatenaryModel {
   }
 
   double wire_uplift_at_head_m(const Model& m, const State& s, std::size_t i) const override {
-    if (line_) return wires_at(m.position_at_step_m(i, s.step)).uplift(std::max(0.0, s.contact_force_N[i]));
+    if (line_) return compliance_at(m, i, s.step) * s.contact_force_N[i];  // (the spring the head moved on)
     return statics_->elasticity_at(m.position_at_step_m(i, s.step)) * s.contact_force_N[i];
   }
 
@@ -179,24 +208,24 @@ class StiffnessModel final : public CatenaryModel {
  private:
   std::shared_ptr<const StaticCatenary> statics_;
   StaticDeviation as_built_;
-  std::shared_ptr<const FeLine> line_;          // a line of several sections: its wires' heights
+  std::shared_ptr<const SectionLine> line_;     // a line of several sections
   std::vector<std::vector<double>> influence_;  // [window support][station] uplift per newton [m/N]
   std::vector<std::size_t> support_section_;    // a line of several sections: each window support's section
 
   // the wires a head meets at x (a line of several sections)
   Wires wires_at(double x_m) const {
     Wires w;
-    const std::size_t n = line_->sections().size();
+    const std::size_t n = line_->size();
     w.z.assign(n, 0.0);
     w.e.assign(n, 0.0);
     w.z_min = 1e300;
     for (std::size_t k = 0; k < n; ++k)
       if (line_->in_reach(k, x_m)) {
-        w.z[k] = line_->contact_height_at(k, x_m);
+        w.z[k] = line_->height_at(k, x_m);
         w.e[k] = statics_->section_elasticity_at(k, x_m);
         if (w.e[k] > 0) w.z_min = std::min(w.z_min, w.z[k]);
       }
-    if (w.z_min > 1e299) w.z_min = line_->contact_height_at(line_->owner_at(x_m), x_m);
+    if (w.z_min > 1e299) w.z_min = line_->height_at(line_->owner_at(x_m), x_m);
     return w;
   }
 
@@ -209,13 +238,13 @@ class StiffnessModel final : public CatenaryModel {
     return wires_at(x).uplift(f0) / f0;
   }
 
-  // each pantograph's force on each section's wire (a line of several sections)
-  void share_forces(const Model& m, State& s) const {
+  // each pantograph's force on each section's wire at step k (a line of several sections)
+  void share_forces(const Model& m, State& s, long step) const {
     if (!line_) return;
-    const std::size_t n = line_->sections().size();
+    const std::size_t n = line_->size();
     s.contact_wire_force_N.assign(s.contact_force_N.size() * n, 0.0);
     for (std::size_t i = 0; i < s.contact_force_N.size(); ++i) {
-      const Wires w = wires_at(m.position_at_step_m(i, s.step));
+      const Wires w = wires_at(m.position_at_step_m(i, step));
       for (std::size_t k = 0; k < n; ++k) s.contact_wire_force_N[i * n + k] = w.share(k, s.contact_force_N[i]);
     }
   }
@@ -223,14 +252,15 @@ class StiffnessModel final : public CatenaryModel {
   // pantograph i's force on the wire of window support j
   double force_on(const State& s, std::size_t i, std::size_t j) const {
     if (!line_) return s.contact_force_N[i];
-    return s.contact_wire_force_N[i * line_->sections().size() + support_section_[j]];
+    return s.contact_wire_force_N[i * line_->size() + support_section_[j]];
   }
 
-  // the wire field on a line of several sections: each station's running wire under the heads'
-  // shares of their forces on it
+  // the wire field on a line of several sections: each station's running wire, and the other
+  // section's beside it, under the heads' shares of their forces on them
   void line_field(const Model& m, const State& s, WireSnapshot& w) const {
     const auto& xs = statics_->mesh().x_m;
-    const std::size_t n = line_->sections().size();
+    const std::size_t n = line_->size();
+    w.second_contact_m.assign(xs.size(), 0.0);
     for (std::size_t i = 0; i < s.contact_force_N.size(); ++i) {
       const double x = m.position_at_step_m(i, s.step);
       if (x <= xs.front() || x >= xs.back()) continue;
@@ -242,8 +272,13 @@ class StiffnessModel final : public CatenaryModel {
         if (f == 0) continue;
         const auto g0 = statics_->influence_line(r - 1, static_cast<int>(k));
         const auto g1 = statics_->influence_line(r, static_cast<int>(k));
-        for (std::size_t j = 0; j < xs.size(); ++j)
-          if (line_->owner_at(xs[j]) == k) w.contact_m[j] += f * ((1 - a) * g0[j] + a * g1[j]);
+        for (std::size_t j = 0; j < xs.size(); ++j) {
+          const double u = f * ((1 - a) * g0[j] + a * g1[j]);
+          if (line_->owner_at(xs[j]) == k)
+            w.contact_m[j] += u;
+          else if (line_->beside(xs[j]) == static_cast<int>(k))
+            w.second_contact_m[j] += u;
+        }
       }
     }
   }
@@ -278,7 +313,7 @@ std::shared_ptr<const CatenaryModel> make_stiffness_line_model(const SceneDesc& 
                                                                const std::shared_ptr<const StaticCatenary>& statics,
                                                                const std::vector<int>& window_supports) {
   return std::make_shared<const StiffnessModel>(statics, window_supports, StaticDeviation{},
-                                                std::make_shared<const FeLine>(scene));
+                                                std::make_shared<const SectionLine>(scene.catenary));
 }
 
 }  // namespace wirewave

@@ -541,10 +541,13 @@ ReportTiming write_report(const std::string& dir, const Model& m, const Recordin
     << "<tr><th>time step, steps</th><td>" << num(m.time_step_s()) << " s, " << rec.steps << "</td></tr>"
     << "<tr><th>unknowns</th><td>" << m.dofs() << "</td></tr>"
     << (s.run.moving_window_s > 0
-            ? "<tr><th>moving window</th><td>the line computed " + num(moving_window_reach_m(s), 4) +
-                  " m behind and ahead of the heads ((c - v) x " + num(s.run.moving_window_s) +
-                  " s), the rest held: an approximation, its error against the whole line measured in "
-                  "docs/lines.md (run.moving_window_s = 0 computes the whole line)</td></tr>"
+            ? "<tr><th>moving window</th><td>the line computed from " +
+                  num(kMovingWindowBehindShare * moving_window_reach_m(s), 4) + " m behind the heads to " +
+                  num(moving_window_reach_m(s), 4) + " m ahead of them ((c - v) x " + num(s.run.moving_window_s) +
+                  " s, c the fastest wire's wave speed), the line outside at rest: an approximation whose error "
+                  "depends on the line (wirewave's docs/lines.md measures it on the shipped lines and on a long "
+                  "line of one section); its scripts/window_accuracy.py --scene compares a scene with its whole "
+                  "line (run.moving_window_s = 0)</td></tr>"
             : std::string())
     << "<tr><th>simulated, wall time</th><td>" << num(m.duration_s()) << " s in " << num(rec.wall_time_s, 3)
     << " s (real-time factor " << num(m.duration_s() / std::max(rec.wall_time_s, 1e-9), 3) << ")</td></tr>"

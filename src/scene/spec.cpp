@@ -746,8 +746,9 @@ std::vector<KeySpec> build_table() {
                        "fe: compute the line only from 0.75 (c - v) times this behind the heads to (c - v) times "
                        "this ahead of them (c the fastest wire's wave speed: the time a wave takes to run from a "
                        "head to the window's end against it), each end an absorbing layer; the line outside at "
-                       "rest. An approximation (docs/lines.md): 0, the default, computes the whole line; else at "
-                       "least 7 s [A].",
+                       "rest. An approximation whose error depends on the line (docs/lines.md; "
+                       "scripts/window_accuracy.py --scene compares a scene with its whole line): 0, the default, "
+                       "computes the whole line; else at least 7 s [A].",
                        set_double(FIELD(s.run.moving_window_s))))
                   .range(0.0, 1000.0)
                   .def(num(0.0))
@@ -1150,6 +1151,29 @@ CatenaryDesc CatenaryDesc::section_catenary(const TensionSection& t) const {
     h.push_back(z);
   }
   c.support_heights_m = raised || !support_heights_m.empty() ? h : std::vector<double>{};
+  // the hard spots and worn stretches where it is the running wire (the wire the head runs on,
+  // split mid-overlap: docs/lines.md), in its own coordinates
+  if (overlaps.any()) {
+    const std::vector<TensionSection> all = tension_sections();
+    const auto own = static_cast<std::size_t>(t.overlap_before + 1);
+    c.hard_spots = HardSpotsDesc{};
+    for (std::size_t i = 0; i < hard_spots.positions_m.size(); ++i)
+      if (running_section(all, hard_spots.positions_m[i]) == own) {
+        c.hard_spots.positions_m.push_back(hard_spots.positions_m[i] - t.start_m);
+        if (i < hard_spots.masses_kg.size()) c.hard_spots.masses_kg.push_back(hard_spots.masses_kg[i]);
+        if (i < hard_spots.stiffnesses_N_m.size())
+          c.hard_spots.stiffnesses_N_m.push_back(hard_spots.stiffnesses_N_m[i]);
+      }
+    c.wear = WearDesc{};
+    for (std::size_t i = 0; i < wear.starts_m.size() && i < wear.ends_m.size() && i < wear.section_fractions.size();
+         ++i) {
+      const double a = std::max(wear.starts_m[i], t.owns_from_m), b = std::min(wear.ends_m[i], t.owns_to_m);
+      if (a >= b) continue;
+      c.wear.starts_m.push_back(a - t.start_m);
+      c.wear.ends_m.push_back(b - t.start_m);
+      c.wear.section_fractions.push_back(wear.section_fractions[i]);
+    }
+  }
   return c;
 }
 

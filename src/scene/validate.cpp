@@ -256,13 +256,10 @@ void cross_check(SceneDesc& s, std::vector<SceneProblem>& problems) {
       }
     }
     // what the sections' lines do not carry yet: located at the key that asks for it
-    const char* with[][2] = {{"catenary.hard_spots.positions_m", "hard spots"},
-                             {"catenary.wear.starts_m", "worn stretches"},
-                             {c.dropper_errors.key(), "dropper length errors"},
+    const char* with[][2] = {{c.dropper_errors.key(), "dropper length errors"},
                              {c.height_deviation.key(), "height deviations"}};
-    const bool present[] = {!c.hard_spots.positions_m.empty(), !c.wear.starts_m.empty(), c.dropper_errors.any(),
-                            c.height_deviation.any()};
-    for (std::size_t i = 0; i < 4; ++i)
+    const bool present[] = {c.dropper_errors.any(), c.height_deviation.any()};
+    for (std::size_t i = 0; i < 2; ++i)
       if (present[i])
         problem(with[i][0], std::string(with[i][1]) +
                                 " on a line of several tension sections are not modelled yet "

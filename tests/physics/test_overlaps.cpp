@@ -224,8 +224,8 @@ TEST_CASE("overlaps: bad overlaps, and what runs one section only, are located e
                                     "\"constant_force\"\noffset_m = 20.0\n") +
                    "[catenary.overlaps]\nstart_spans = [3.0]\n",
                "pantograph[1].kind", "a constant-force pantograph (load) on a line with overlaps"},
-           Bad{scene("start_spans = [3.0]", "[catenary.hard_spots]\npositions_m = [100.0]\nmasses_kg = [1.0]\n"),
-               "catenary.hard_spots.positions_m", "not modelled yet"},
+           Bad{scene("start_spans = [3.0]", "[catenary.dropper_errors]\nsd_m = 0.01\n"), "catenary.dropper_errors.sd_m",
+               "not modelled yet"},
            Bad{wwtest::simple_scene(16, "[run]\nmodel = \"string_modal\"\n") +
                    "[catenary.overlaps]\nstart_spans = [3.0]\n",
                "catenary.overlaps.start_spans",
@@ -309,40 +309,104 @@ TEST_CASE("overlaps: simulate writes each section's share and droppers; report -
                   "spans at 180-360 m (the wires cross at 270 m), rising 200 mm per span [A]") != std::string::npos);
 }
 
+TEST_CASE("overlaps: hard spots and worn stretches go to the running wire where they are") {
+  // 16 spans, overlaps from spans 3 and 9: the first crossing at 270 m (the middle of span 4)
+  std::vector<Override> ov = line_of(16, "[3.0, 9.0]", 0.2, 250);
+  ov.push_back({"catenary.hard_spots.positions_m", "[100.0, 250.0, 290.0]", ""});
+  ov.push_back({"catenary.hard_spots.masses_kg", "[1.0, 2.0, 4.0]", ""});
+  ov.push_back({"catenary.wear.starts_m", "[260.0]", ""});
+  ov.push_back({"catenary.wear.ends_m", "[280.0]", ""});
+  ov.push_back({"catenary.wear.section_fractions", "[0.8]", ""});
+  const SceneDesc s = en50318(ov);
+  const CatenaryDesc& c = s.catenary;
+  const auto t = c.tension_sections();
+  REQUIRE(t.size() == 3);
+  // section 1 runs to the crossing, section 2 from it, each in its own coordinates
+  const CatenaryDesc c0 = c.section_catenary(t[0]), c1 = c.section_catenary(t[1]), c2 = c.section_catenary(t[2]);
+  CHECK(c0.hard_spots.positions_m == std::vector<double>{100.0 - t[0].start_m, 250.0 - t[0].start_m});
+  CHECK(c0.hard_spots.masses_kg == std::vector<double>{1.0, 2.0});
+  CHECK(c1.hard_spots.positions_m == std::vector<double>{290.0 - t[1].start_m});
+  CHECK(c2.hard_spots.positions_m.empty());
+  REQUIRE(c0.wear.starts_m.size() == 1);
+  REQUIRE(c1.wear.starts_m.size() == 1);
+  CHECK(c0.wear.starts_m[0] + t[0].start_m == Approx(260.0));
+  CHECK(c0.wear.ends_m[0] + t[0].start_m == Approx(270.0));
+  CHECK(c1.wear.starts_m[0] + t[1].start_m == Approx(270.0));
+  CHECK(c1.wear.ends_m[0] + t[1].start_m == Approx(280.0));
+  CHECK(c2.wear.starts_m.empty());
+  // in the finite elements: each section's mass grows by its hard spots' (the Hermite weights of a
+  // point's w sum to one, so a point mass adds exactly itself to 1' M 1 over the w unknowns); the
+  // wear takes 20 % of the contact wire's mass over 10 m of each: 0.2 x 1.35 kg/m x 10 m = 2.7 kg
+  auto masses = [](const SceneDesc& scene) {
+    const FeLine line(scene);
+    std::vector<double> total;
+    for (std::size_t k = 0; k < line.sections().size(); ++k) {
+      const int a = line.sections()[k].first_station,
+                b = k + 1 < line.sections().size() ? line.sections()[k + 1].first_station : line.stations();
+      double sum = 0;
+      for (int i = a; i < b; ++i)
+        for (int p : {CW_W, MW_W})
+          for (int q : {CW_W, MW_W}) {
+            sum += line.mass().D[static_cast<std::size_t>(i)](p, q);
+            if (i + 1 < b) sum += 2 * line.mass().U[static_cast<std::size_t>(i)](p, q);
+          }
+      total.push_back(sum);
+    }
+    return total;
+  };
+  std::vector<Override> plain = line_of(16, "[3.0, 9.0]", 0.2, 250);
+  const std::vector<double> with = masses(s), without = masses(en50318(plain));
+  const double worn = 0.2 * 1.35 * 10.0;
+  CHECK(with[0] - without[0] == Approx(3.0 - worn).margin(1e-9));
+  CHECK(with[1] - without[1] == Approx(4.0 - worn).margin(1e-9));
+  CHECK(with[2] - without[2] == Approx(0.0).margin(1e-9));
+}
+
 TEST_CASE("overlaps: the stiffness model runs a line of sections on the wires in the head's reach") {
   // the shipped 300 km/h line on the stiffness model: each wire's share, the force through the
-  // crossings, the overlaps' spans against the plain ones
+  // crossings, the overlaps' spans against the plain ones, the wire field of both wires
   const Model m = build_model(
       wwtest::shipped_scene("three_sections_300.toml", {"run.model=\"stiffness\"", "run.moving_window_s=0"}));
   REQUIRE(m.catenary().contact_wires() == 3);
-  const Recording r = simulate(m);
+  std::vector<long> snapshots;
+  for (long k = 0; k <= m.steps(); k += 2000) snapshots.push_back(k);
+  const Recording r = simulate(m, {}, snapshots);
   const auto& p = r.pantographs[0];
   REQUIRE(p.section_contact_force_N.size() == 3);
-  double worst_sum = 0, worst_jump = 0, both = 0, crossing_1 = 0, crossing_2 = 0;
+  double worst_sum = 0, worst_jump = 0, both = 0;
+  // the samples nearest the crossings (the middles of spans 7 and 18: 450 and 1110 m)
+  std::size_t at_1 = 0, at_2 = 0;
   for (std::size_t k = 0; k < p.position_m.size(); ++k) {
     const double a = p.section_contact_force_N[0][k], b = p.section_contact_force_N[1][k],
                  c = p.section_contact_force_N[2][k];
     worst_sum = std::max(worst_sum, std::abs(a + b + c - p.contact_force_N[k]));
     if (k > 0) worst_jump = std::max(worst_jump, std::abs(p.contact_force_N[k] - p.contact_force_N[k - 1]));
-    if (a > 0 && b > 0) both += 1;
-    // at the crossing of overlap 1 (the middle of span 7: 450 m) both wires at one height
-    if (std::abs(p.position_m[k] - 450.0) < 0.05) crossing_1 = std::abs(a - b) / (a + b);
-    if (std::abs(p.position_m[k] - 1110.0) < 0.05) crossing_2 = std::abs(b - c) / (b + c);
+    if ((a > 0 && b > 0) || (b > 0 && c > 0)) both += 1;
+    if (std::abs(p.position_m[k] - 450.0) < std::abs(p.position_m[at_1] - 450.0)) at_1 = k;
+    if (std::abs(p.position_m[k] - 1110.0) < std::abs(p.position_m[at_2] - 1110.0)) at_2 = k;
   }
+  const auto& sec = p.section_contact_force_N;
+  const double crossing_1 = std::abs(sec[0][at_1] - sec[1][at_1]) / (sec[0][at_1] + sec[1][at_1]);
+  const double crossing_2 = std::abs(sec[1][at_2] - sec[2][at_2]) / (sec[1][at_2] + sec[2][at_2]);
+  const double metres_on_both = both * 1e-3 * 300.0 / 3.6 / 2;  // per overlap
   INFO("shares off the force by " << worst_sum << " N; largest change between samples " << worst_jump
-                                  << " N; on two wires in " << both
-                                  << " samples; at the crossings the shares differ by " << crossing_1 << " and "
-                                  << crossing_2 << " of their sum");
+                                  << " N; on two wires over " << metres_on_both
+                                  << " m of each overlap; at the crossings the shares differ by " << crossing_1
+                                  << " and " << crossing_2 << " of their sum");
+  REQUIRE(std::abs(p.position_m[at_1] - 450.0) < 0.1);
+  REQUIRE(std::abs(p.position_m[at_2] - 1110.0) < 0.1);
   // the shares are the force (the piecewise law solved exactly: round-off)
   CHECK(worst_sum < 1e-9 * 200);
   // no jump where the running wire changes: a sample's change stays that of plain spans (a
-  // pantograph at 300 km/h moves 8 cm per sample; measured 2.8 N)
+  // pantograph at 300 km/h moves 8 cm per sample; measured under 3 N)
   CHECK(worst_jump < 10.0);
-  // both wires carry over a stretch of the middle span (each wire's elasticity: the two sections
-  // are not mirror images, so near-equal, not equal, at the crossing)
-  CHECK(both > 50);
-  CHECK(crossing_1 < 0.05);
-  CHECK(crossing_2 < 0.05);
+  // both wires carry over a stretch of each middle span (measured 28 m: where the lower wire's
+  // uplift under the force reaches the other's height), and equally at the crossing, where the
+  // two mirrored wires have one height and, by symmetry, one elasticity (1e-3 of room)
+  CHECK(metres_on_both > 10.0);
+  CHECK(metres_on_both < 60.0);
+  CHECK(crossing_1 < 1e-3);
+  CHECK(crossing_2 < 1e-3);
   // the transfer spans vary more than the plain ones, as on fe
   const Evaluation e = evaluate(m, r);
   double plain = 0, middle = 1e300;
@@ -356,6 +420,25 @@ TEST_CASE("overlaps: the stiffness model runs a line of sections on the wires in
   CHECK(middle > 1.2 * plain);
   // the run ends on the third section's wire alone
   CHECK(p.section_contact_force_N[2].back() == Approx(p.contact_force_N.back()));
+  // the wire field: the other section's wire beside the running one, lifted where the head is on
+  // it (the snapshot nearest the first crossing), and at rest far from the heads
+  REQUIRE(!r.fields.empty());
+  const auto& line = m.line();
+  REQUIRE(line.second_contact_height_m.size() == line.station_x_m.size());
+  std::size_t near = 0;
+  for (std::size_t f = 0; f < r.fields.size(); ++f)
+    if (std::abs(r.fields[f].time_s * 300.0 / 3.6 + 30.0 - 450.0) <
+        std::abs(r.fields[near].time_s * 300.0 / 3.6 + 30.0 - 450.0))
+      near = f;
+  const auto& field = r.fields[near];
+  REQUIRE(field.second_contact_m.size() == line.station_x_m.size());
+  double lifted = 0;
+  for (std::size_t j = 0; j < line.station_x_m.size(); ++j)
+    if (std::abs(line.station_x_m[j] - 450.0) < 5.0) lifted = std::max(lifted, field.second_contact_m[j]);
+  INFO("the snapshot at " << field.time_s << " s: the other wire lifted " << lifted << " m near the crossing");
+  CHECK(lifted > 0.01);
+  // and the supports' uplift is there, the largest under the passing head
+  CHECK(e.metrics.pantographs[0].max_support_uplift_m > 0.01);
 }
 
 TEST_CASE("overlaps: the renderer draws the other section's wires where two run side by side") {

@@ -300,6 +300,14 @@ TEST_CASE("overlaps: simulate writes each section's share and droppers; report -
     if (rows[i].rfind("4,", 0) == 0) ++span4[rows[i].back() - '0'];
   CHECK(span4[1] == 9);  // nine droppers of each section in span 4
   CHECK(span4[2] == 9);
+  // the stiffness model's run of the same line: its frames (both sections' wires) read back
+  REQUIRE(wwtest::run_cli("simulate '" + dir + "/line.toml' -o '" + dir + "/stiff' --frames --quiet --set " +
+                          "'run.model=\"stiffness\"'")
+              .code == 0);
+  const auto drawn = wwtest::run_cli("render --from '" + dir + "/stiff' -o '" + dir +
+                                     "/stiff_frames' --fps 1 --width 320 --height 180");
+  INFO(drawn.err);
+  CHECK(drawn.code == 0);
   // the report of that folder: the sections named, the figures marked
   const auto r = wwtest::run_cli("report --from '" + dir + "/run' -o '" + dir + "/report' --quiet");
   INFO(r.err);

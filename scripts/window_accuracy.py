@@ -5,7 +5,8 @@ with 0 (the whole line), and every statistic of metrics.json compared. Prints a 
 (docs/lines.md keeps the one measured last) and exits 1 if a statistic moved by more than 1 %.
 
     scripts/window_accuracy.py [build/wirewave] [--window-s T]
-    scripts/window_accuracy.py --scene FILE [--set KEY=VALUE]... [--window-s T]   (one scene of yours)
+    scripts/window_accuracy.py --scene FILE [--set KEY=VALUE]... [--window-s T]   (one scene of yours;
+                                                                                 T 7 s unless given)
 
 A statistic's relative change is |window - whole| / |whole|; one whose whole-line value is 0 (no
 contact loss, no arcing) is compared absolutely, and shown as "0 / 0" when both are 0."""
@@ -31,6 +32,10 @@ while "--window-s" in args or "--scene" in args or "--set" in args:
             else:
                 sets.append(value)
 exe = pathlib.Path(args[0] if args else root / "build" / "wirewave")
+if sets and not scene_file:
+    sys.exit("window_accuracy.py: --set goes with --scene")
+if scene_file and not window:
+    window = ["run.moving_window_s=7"]  # (a scene without a window of its own would compare the whole line twice)
 # (label, scene, extra --set overrides)
 CASES = [
     ("three_sections_300", "three_sections_300", []),

@@ -23,7 +23,7 @@ double interpolate(const std::vector<double>& xs, const std::vector<double>& ys,
 }
 
 // The wires a head meets at x on a line of several tension sections: each wire within reach at
-// its static height z_k (form-found) with its own elasticity e_k. A head pushing up with force F
+// its design height z_k (SectionLine) with its own elasticity e_k. A head pushing up with force F
 // lifts the lowest wire by y and touches another once y reaches its height above the lowest, so
 // F = sum_k max(0, y - (z_k - z_min)) / e_k: piecewise linear in y, solved here. The run's spring
 // is the secant y / F at the pantograph's static force (the stiffness model is linear); the
@@ -75,12 +75,14 @@ struct SectionLine {
   bool in_reach(std::size_t k, double x_m) const { return x_m >= at[k].reach_from_m && x_m <= at[k].reach_to_m; }
   std::size_t owner_at(double x_m) const { return running_section(at, x_m); }
   double height_at(std::size_t k, double x_m) const { return catenary[k].design_height_m(x_m - at[k].start_m); }
-  // the other section beside the running one at x, between its anchors (-1: none)
+  // the other section beside the running one at x, between its anchors (-1: none; where two
+  // anchors share a support, the one before, as FeLine takes it)
   int beside(double x_m) const {
     const std::size_t k = owner_at(x_m);
+    int found = -1;
     for (std::size_t j : {k + 1, k - 1})
-      if (j < at.size() && x_m >= at[j].start_m && x_m <= end_m[j]) return static_cast<int>(j);
-    return -1;
+      if (j < at.size() && x_m >= at[j].start_m && x_m <= end_m[j]) found = static_cast<int>(j);
+    return found;
   }
 };
 

@@ -140,8 +140,9 @@ LineGeometry line_geometry(const Model& m, const std::vector<double>& stations) 
     g.stitch_z_m.push_back(std::nan(""));
   }
   // the static line the run had: fe's form-found heights as built, the messenger over the
-  // design's (droppers cut to a deviation leave it nearly where it was); stiffness on a line as
-  // built: the drawn design set off by its deviation
+  // design's (droppers cut to a deviation leave it nearly where it was); stiffness: the drawn
+  // level line set off by the heights it ran on (its design's support heights, an overlap's rise,
+  // an as-built deviation), the messenger over the design's
   const auto& built = m.line().contact_height_m;
   const auto& design = m.line().design_contact_height_m;
   if (m.line().has_static_profiles() && built.size() == stations.size()) {
@@ -150,7 +151,8 @@ LineGeometry line_geometry(const Model& m, const std::vector<double>& stations) 
         g.messenger_z_m[i] += design[i];
         g.contact_z_m[i] = built[i];
       } else {
-        g.contact_z_m[i] += built[i] - design[i];
+        g.messenger_z_m[i] += design[i];
+        g.contact_z_m[i] += built[i];
       }
     }
   }
@@ -176,7 +178,9 @@ LineGeometry line_geometry(const Model& m, const std::vector<double>& stations) 
   const auto sections = c.tension_sections();
   if (second.size() == stations.size()) {
     for (std::size_t i = 0; i < stations.size(); ++i) {
-      g.second_contact_z_m.push_back(second[i]);
+      // (heights on the running wire's footing: fe's absolute, stiffness's set off the drawn level line)
+      const bool absolute = m.line().form_found || built.size() != stations.size();
+      g.second_contact_z_m.push_back(absolute ? second[i] : g.contact_z_m[i] + (second[i] - built[i]));
       g.second_messenger_z_m.push_back(second[i] + g.messenger_z_m[i] - g.contact_z_m[i]);
       // (the wire beside: the section that is not the running one there, between its anchors)
       const double x = stations[i];

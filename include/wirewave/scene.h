@@ -169,10 +169,36 @@ struct OverlapsDesc {
   std::vector<double> start_spans;  ///< the first span of each overlap (whole numbers, increasing); empty: one section
   int span_count = 3;               ///< spans in each overlap (odd: the wires cross in the middle one)
   double raise_m = 0.2;             ///< the rise per span of the wire leaving working height [m] ([A])
-  /// Each section's own contact-wire and messenger tensions, one per section (empty: every
-  /// section the catenary's) [N]
+  /// Each section's own contact wire and messenger: tension [N], mass per length [kg/m] and
+  /// bending stiffness [N m^2], one per section (empty: every section the catenary's)
   std::vector<double> contact_wire_tensions_N, messenger_wire_tensions_N;
+  std::vector<double> contact_wire_masses_kg_m, messenger_wire_masses_kg_m;
+  std::vector<double> contact_wire_bending_stiffnesses_Nm2, messenger_wire_bending_stiffnesses_Nm2;
   bool any() const { return !start_spans.empty(); }
+};
+
+/// The per-section lists of OverlapsDesc, each with its scene key and the wire property it sets:
+/// the one table of them (spec, validation, section_catenary).
+struct SectionWireList {
+  const char* key;                          ///< scene key
+  std::vector<double> OverlapsDesc::*list;  ///< the list
+  bool contact;                             ///< the contact wire's (else the messenger's)
+  double WireDesc::*property;               ///< what it sets
+  const char* values;                       ///< what its values are, in a message ("tensions")
+};
+inline const SectionWireList kSectionWireLists[] = {
+    {"catenary.overlaps.contact_wire_tensions_N", &OverlapsDesc::contact_wire_tensions_N, true, &WireDesc::tension_N,
+     "tensions"},
+    {"catenary.overlaps.messenger_wire_tensions_N", &OverlapsDesc::messenger_wire_tensions_N, false,
+     &WireDesc::tension_N, "tensions"},
+    {"catenary.overlaps.contact_wire_masses_kg_m", &OverlapsDesc::contact_wire_masses_kg_m, true,
+     &WireDesc::mass_per_length_kg_m, "masses"},
+    {"catenary.overlaps.messenger_wire_masses_kg_m", &OverlapsDesc::messenger_wire_masses_kg_m, false,
+     &WireDesc::mass_per_length_kg_m, "masses"},
+    {"catenary.overlaps.contact_wire_bending_stiffnesses_Nm2", &OverlapsDesc::contact_wire_bending_stiffnesses_Nm2,
+     true, &WireDesc::bending_stiffness_Nm2, "bending stiffnesses"},
+    {"catenary.overlaps.messenger_wire_bending_stiffnesses_Nm2", &OverlapsDesc::messenger_wire_bending_stiffnesses_Nm2,
+     false, &WireDesc::bending_stiffness_Nm2, "bending stiffnesses"},
 };
 
 /// A tension section of the line: its supports (line indices, the first and last its anchors), the

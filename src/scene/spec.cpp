@@ -543,22 +543,36 @@ std::vector<KeySpec> build_table() {
                   .range(0.05, 0.5)
                   .def(num(0.2))
                   .note("0.2 m [A]: an assumed rise, not from a standard"));
-  t.push_back(Key(make("catenary.overlaps.contact_wire_tensions_N", T::FloatArray, "N",
-                       "Each tension section's own contact-wire tension, one per section (overlaps + 1), from the "
-                       "first; empty: every section at catenary.contact_wire.tension_N.",
-                       set_array(FIELD(s.catenary.overlaps.contact_wire_tensions_N))))
-                  .range(100.0, 1e6)
-                  .min_size(0)
-                  .max_size(51)
-                  .def(arr({})));
-  t.push_back(Key(make("catenary.overlaps.messenger_wire_tensions_N", T::FloatArray, "N",
-                       "Each tension section's own messenger tension, one per section, from the first; empty: every "
-                       "section at catenary.messenger_wire.tension_N.",
-                       set_array(FIELD(s.catenary.overlaps.messenger_wire_tensions_N))))
-                  .range(100.0, 1e6)
-                  .min_size(0)
-                  .max_size(51)
-                  .def(arr({})));
+  // each section's own wires: one value per section (overlaps + 1), from the first; empty: every
+  // section the catenary's (the ranges the [catenary.<wire>] keys take)
+  for (const SectionWireList& l : kSectionWireLists) {
+    const bool tension = l.property == &WireDesc::tension_N, mass = l.property == &WireDesc::mass_per_length_kg_m;
+    const std::string wire = l.contact ? "contact_wire" : "messenger_wire";
+    const std::string what = tension ? "tension_N" : mass ? "mass_per_length_kg_m" : "bending_stiffness_Nm2";
+    const std::string doc = std::string("Each tension section's own ") + (l.contact ? "contact-wire " : "messenger ") +
+                            (tension ? "tension"
+                             : mass  ? "mass per length"
+                                     : "bending stiffness") +
+                            ", one per section (overlaps + 1), from the first; empty: every section at catenary." +
+                            wire + "." + what + ".";
+    const auto list = l.list;
+    t.push_back(Key(make(l.key, T::FloatArray,
+                         tension ? "N"
+                         : mass  ? "kg/m"
+                                 : "N m^2",
+                         doc, set_array([list](SceneDesc& s, int) -> std::vector<double>& {
+                           return s.catenary.overlaps.*list;
+                         })))
+                    .range(tension ? 100.0
+                           : mass  ? 1e-3
+                                   : 0.0,
+                           tension ? 1e6
+                           : mass  ? 100.0
+                                   : 1e5)
+                    .min_size(0)
+                    .max_size(51)
+                    .def(arr({})));
+  }
 
   // damping
   t.push_back(Key(make("catenary.damping.rayleigh_alpha_1_s", T::Float, "1/s",
@@ -1124,10 +1138,16 @@ std::size_t running_section(const std::vector<TensionSection>& sections, double 
 CatenaryDesc CatenaryDesc::section_catenary(const TensionSection& t) const {
   CatenaryDesc c = *this;
   c.overlaps = OverlapsDesc{};
-  // its own tensions, when the line gives each section's
+  // its own wires (tensions, masses, bending stiffnesses), when the line gives each section's
   const auto k = static_cast<std::size_t>(t.overlap_before + 1);
-  if (k < overlaps.contact_wire_tensions_N.size()) c.contact_wire.tension_N = overlaps.contact_wire_tensions_N[k];
-  if (k < overlaps.messenger_wire_tensions_N.size()) c.messenger_wire.tension_N = overlaps.messenger_wire_tensions_N[k];
+  // (on a line of one section, the catenary's own: every model reads those)
+  for (const SectionWireList& l : kSectionWireLists) {
+    const std::vector<double>& v = overlaps.*(l.list);
+    if (!overlaps.any() || k >= v.size()) continue;
+    // (through a reference: GCC 12 drops the store of `(cond ? a : b).*member = x`)
+    WireDesc& wire = l.contact ? c.contact_wire : c.messenger_wire;
+    wire.*(l.property) = v[k];
+  }
   c.span_count = t.last_support - t.first_support;
   if (!uniform_spans())
     c.span_lengths_m.assign(span_lengths_m.begin() + t.first_support, span_lengths_m.begin() + t.last_support);

@@ -193,14 +193,14 @@ void cross_check(SceneDesc& s, std::vector<SceneProblem>& problems) {
                                        "the shipped lines: docs/lines.md); give at least that, or 0 for the whole "
                                        "line");
 
-  // each section's own tensions: one per section
-  for (const auto& [key, list] :
-       {std::pair<const char*, const std::vector<double>*>{"catenary.overlaps.contact_wire_tensions_N",
-                                                           &c.overlaps.contact_wire_tensions_N},
-        {"catenary.overlaps.messenger_wire_tensions_N", &c.overlaps.messenger_wire_tensions_N}})
-    if (!list->empty() && list->size() != c.overlaps.start_spans.size() + 1)
-      problem(key, std::to_string(list->size()) + " tensions for " + std::to_string(c.overlaps.start_spans.size() + 1) +
-                       " tension sections (give one per section: overlaps + 1)");
+  // each section's own wires: one value per section
+  for (const SectionWireList& l : kSectionWireLists) {
+    const std::vector<double>& list = c.overlaps.*(l.list);
+    if (!list.empty() && list.size() != c.overlaps.start_spans.size() + 1)
+      problem(l.key, std::to_string(list.size()) + " " + l.values + " for " +
+                         std::to_string(c.overlaps.start_spans.size() + 1) +
+                         " tension sections (give one per section: overlaps + 1)");
+  }
   // overlaps: whole span numbers, odd lengths, each section with a span of its own between its
   // overlaps (no three wires at one place) and the last overlap's anchor on the line
   if (c.overlaps.any()) {
@@ -549,14 +549,22 @@ void cross_check(SceneDesc& s, std::vector<SceneProblem>& problems) {
                                  fmt(std::round(c_wave * 3.6 * 10) / 10) +
                                  " km/h (sqrt(T/m); lower the speed or "
                                  "raise the tension)");
-  for (std::size_t k = 0; k < c.overlaps.contact_wire_tensions_N.size(); ++k) {
-    const double ck = std::sqrt(c.overlaps.contact_wire_tensions_N[k] / c.contact_wire.mass_per_length_kg_m);
-    if (r.speed_m_s() >= ck) {
-      problem("catenary.overlaps.contact_wire_tensions_N",
-              "section " + std::to_string(k + 1) + "'s contact wire has a wave speed of " +
-                  fmt(std::round(ck * 3.6 * 10) / 10) + " km/h, not above the run's " + fmt(r.speed_kmh) +
-                  " km/h (raise its tension)");
-      break;
+  // each section's own contact wire: its wave speed above the run's speed too
+  {
+    const auto& tensions = c.overlaps.contact_wire_tensions_N;
+    const auto& masses = c.overlaps.contact_wire_masses_kg_m;
+    for (std::size_t k = 0; k < std::max(tensions.size(), masses.size()); ++k) {
+      const double T = k < tensions.size() ? tensions[k] : c.contact_wire.tension_N;
+      const double mass = k < masses.size() ? masses[k] : c.contact_wire.mass_per_length_kg_m;
+      const double ck = std::sqrt(T / mass);
+      if (r.speed_m_s() >= ck) {
+        problem(k < tensions.size() ? "catenary.overlaps.contact_wire_tensions_N"
+                                    : "catenary.overlaps.contact_wire_masses_kg_m",
+                "section " + std::to_string(k + 1) + "'s contact wire has a wave speed of " +
+                    fmt(std::round(ck * 3.6 * 10) / 10) + " km/h, not above the run's " + fmt(r.speed_kmh) +
+                    " km/h (raise its tension, or lighten it)");
+        break;
+      }
     }
   }
 

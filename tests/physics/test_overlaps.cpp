@@ -519,6 +519,57 @@ TEST_CASE("overlaps: a step over the sections reached is the whole line's step t
   for (std::size_t i = static_cast<std::size_t>(used); i < whole.size(); ++i) CHECK(whole_u[i] == 0.0);
 }
 
+TEST_CASE("overlaps: each section can have its own wires") {
+  // the middle one of three sections with a contact wire 1.5 times as heavy (another wire type:
+  // its bending stiffness doubled) and a lighter messenger: its wires and nothing else
+  std::vector<Override> ov = line_of(16, "[3.0, 9.0]", 0.2, 250);
+  ov.push_back({"catenary.overlaps.contact_wire_masses_kg_m", "[1.35, 2.025, 1.35]", ""});
+  ov.push_back({"catenary.overlaps.contact_wire_bending_stiffnesses_Nm2", "[195.0, 390.0, 195.0]", ""});
+  ov.push_back({"catenary.overlaps.messenger_wire_masses_kg_m", "[1.07, 0.9, 1.07]", ""});
+  const SceneDesc s = en50318(ov);
+  const auto t = s.catenary.tension_sections();
+  const CatenaryDesc c1 = s.catenary.section_catenary(t[1]);
+  CHECK(c1.contact_wire.mass_per_length_kg_m == 2.025);
+  CHECK(c1.contact_wire.bending_stiffness_Nm2 == 390.0);
+  CHECK(c1.messenger_wire.mass_per_length_kg_m == 0.9);
+  CHECK(s.catenary.section_catenary(t[0]).contact_wire.mass_per_length_kg_m == 1.35);
+  // in the finite elements: the consistent mass of a wire's w unknowns sums to rho L (its shape
+  // functions for w sum to one), less at each anchor, whose w is fixed, 22/35 of its element's
+  // (1 - the 13/35 h the free end keeps; h = 0.5 m there): the middle section's contact wire gains
+  // 0.675 kg/m over that, its messenger loses 0.17 kg/m, the point masses the same; the others
+  // unchanged
+  auto wire_mass = [](const FeLine& line, std::size_t k, int w) {
+    const int a = line.sections()[k].first_station,
+              b = k + 1 < line.sections().size() ? line.sections()[k + 1].first_station : line.stations();
+    double sum = 0;
+    for (int i = a; i < b; ++i) {
+      sum += line.mass().D[static_cast<std::size_t>(i)](w, w);
+      if (i + 1 < b) sum += 2 * line.mass().U[static_cast<std::size_t>(i)](w, w);
+    }
+    return sum;
+  };
+  const FeLine own(s), plain(en50318(line_of(16, "[3.0, 9.0]", 0.2, 250)));
+  const double length = 60.0 * (t[1].last_support - t[1].first_support) - 2 * 22.0 / 35.0 * 0.5;
+  CHECK(wire_mass(own, 1, CW_W) - wire_mass(plain, 1, CW_W) == Approx(0.675 * length).epsilon(1e-9));
+  CHECK(wire_mass(own, 1, MW_W) - wire_mass(plain, 1, MW_W) == Approx(-0.17 * length).epsilon(1e-9));
+  CHECK(wire_mass(own, 0, CW_W) == Approx(wire_mass(plain, 0, CW_W)).epsilon(1e-14));
+  CHECK(wire_mass(own, 2, MW_W) == Approx(wire_mass(plain, 2, MW_W)).epsilon(1e-14));
+  // a section whose contact wire is too heavy for the run's speed is refused at its list; a list
+  // of the wrong length too
+  const std::string dir = wwtest::temp_dir("overlaps_wires");
+  const std::string base = wwtest::simple_scene(16, "[run]\nmodel = \"fe\"\nspeed_kmh = 300.0\n") +
+                           "[catenary.overlaps]\nstart_spans = [3.0]\n";
+  const auto heavy = wwtest::check_scene_text(base + "contact_wire_masses_kg_m = [1.35, 3.0]\n", dir, "heavy");
+  CHECK(heavy.code == 2);
+  CHECK(heavy.err.find("catenary.overlaps.contact_wire_masses_kg_m: section 2's contact wire has a wave speed of") !=
+        std::string::npos);
+  const auto count =
+      wwtest::check_scene_text(base + "messenger_wire_bending_stiffnesses_Nm2 = [131.7]\n", dir, "count");
+  CHECK(count.code == 2);
+  CHECK(count.err.find("catenary.overlaps.messenger_wire_bending_stiffnesses_Nm2: 1 bending stiffnesses for 2 "
+                       "tension sections") != std::string::npos);
+}
+
 TEST_CASE("overlaps: each section can have its own tensions") {
   // the middle one of three sections at 1.5 times the contact and messenger tensions: its wires
   // and nothing else; its mid-span elasticity lower (the wires' geometric stiffness up by 1.5)

@@ -83,6 +83,10 @@ span_count = 5
 raise_m = 0.15
 contact_wire_tensions_N = [21111.0]
 messenger_wire_tensions_N = [15555.0]
+contact_wire_masses_kg_m = [1.321]
+messenger_wire_masses_kg_m = [1.077]
+contact_wire_bending_stiffnesses_Nm2 = [171.0]
+messenger_wire_bending_stiffnesses_Nm2 = [121.0]
 [catenary.damping]
 rayleigh_alpha_1_s = 0.0222
 rayleigh_beta_s = 2.2e-4
@@ -184,6 +188,18 @@ TEST_CASE("every scene key, set to a distinctive value, reaches the model") {
        [&] { return c.section_catenary(c.tension_sections()[0]).contact_wire.tension_N == 21111.0; }},
       {"catenary.overlaps.messenger_wire_tensions_N",
        [&] { return c.section_catenary(c.tension_sections()[0]).messenger_wire.tension_N == 15555.0; }},
+      // (read, and on a line of one section not used: the catenary's own wires, every model's)
+      {"catenary.overlaps.contact_wire_masses_kg_m",
+       [&] {
+         return c.overlaps.contact_wire_masses_kg_m == std::vector<double>{1.321} &&
+                c.section_catenary(c.tension_sections()[0]).contact_wire.mass_per_length_kg_m == 1.234;
+       }},
+      {"catenary.overlaps.messenger_wire_masses_kg_m",
+       [&] { return c.overlaps.messenger_wire_masses_kg_m == std::vector<double>{1.077}; }},
+      {"catenary.overlaps.contact_wire_bending_stiffnesses_Nm2",
+       [&] { return c.overlaps.contact_wire_bending_stiffnesses_Nm2 == std::vector<double>{171.0}; }},
+      {"catenary.overlaps.messenger_wire_bending_stiffnesses_Nm2",
+       [&] { return c.overlaps.messenger_wire_bending_stiffnesses_Nm2 == std::vector<double>{121.0}; }},
       {"catenary.presag_m", [&] { return near(c.presag_m, 0.031); }},
       {"catenary.contact_wire.tension_N",
        [&] { return near(m.waves().contact_wave_speed_m_s, std::sqrt(21111.0 / 1.234)); }},

@@ -342,6 +342,7 @@ struct FeScratch : StepBuffers {
   FeWindow<B> window;                               // the moving window, when the run has one
   int from = 0;                                     // its first station (0: none)
   std::array<int, 3> placed{-1, -1, -1};            // the window's place: its move, first and end station
+  std::array<int, 2> placed_for{-1, -1};            // the move and stations reached it was found for
 };
 
 template <int B>
@@ -542,22 +543,29 @@ class FeModel final : public CatenaryModel {
     double x_lo = 0, x_hi = 0;     // its ends [m]
     std::array<int, 3> key() const { return {cell, lo, hi}; }
   };
-  WindowPlace window_place(const Model& m, long k, int reached) const {
-    auto front_rear = [&](long step, double& front, double& rear) {
-      rear = 1e300;
-      front = -1e300;
-      for (std::size_t i = 0; i < m.pantographs().size(); ++i)
-        for (double o : m.pantographs()[i].strip_offset_m) {
-          rear = std::min(rear, m.position_at_step_m(i, step) + o);
-          front = std::max(front, m.position_at_step_m(i, step) + o);
-        }
-    };
+  // the strips' front and rear at step k
+  void front_rear(const Model& m, long step, double& front, double& rear) const {
+    rear = 1e300;
+    front = -1e300;
+    for (std::size_t i = 0; i < m.pantographs().size(); ++i)
+      for (double o : m.pantographs()[i].strip_offset_m) {
+        rear = std::min(rear, m.position_at_step_m(i, step) + o);
+        front = std::max(front, m.position_at_step_m(i, step) + o);
+      }
+  }
+  // the whole moves the front has made by step k
+  int window_cell(const Model& m, long k) const {
     double front0, rear0, front, rear;
-    front_rear(0, front0, rear0);
-    front_rear(k, front, rear);
+    front_rear(m, 0, front0, rear0);
+    front_rear(m, k, front, rear);
+    return static_cast<int>(std::floor((front - front0) / (kMoveShare * reach_m_) + 1e-9));
+  }
+  WindowPlace window_place(const Model& m, long k, int reached) const {
+    double front0, rear0;
+    front_rear(m, 0, front0, rear0);
     const double move = kMoveShare * reach_m_;
     WindowPlace p;
-    p.cell = static_cast<int>(std::floor((front - front0) / move + 1e-9));
+    p.cell = window_cell(m, k);
     p.x_hi = front0 + (p.cell + 1) * move + reach_m_;
     p.x_lo = rear0 + p.cell * move - kBehindShare * reach_m_;
     const std::vector<double>& xs = fe_->station_x_m();
@@ -569,6 +577,14 @@ class FeModel final : public CatenaryModel {
   }
 
   void move_window(const Model& m, State& s, FeScratch<B>& w, long k) const {
+    // (the stations' scan only when the move or the sections reached change: not every step)
+    const std::array<int, 2> at{window_cell(m, k), w.stations};
+    if (w.placed_for == at) {
+      w.stations = w.window.hi;
+      w.from = w.window.lo;
+      return;
+    }
+    w.placed_for = at;
     const WindowPlace p = window_place(m, k, w.stations);
     if (w.placed == p.key()) {
       w.stations = w.window.hi;
